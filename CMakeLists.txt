@@ -1,0 +1,201 @@
+cmake_minimum_required(VERSION 3.22)
+
+project(cimpc VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only contact-implicit MPC for legged robots")
+
+include(CMakePackageConfigHelpers)
+include(CMakeDependentOption)
+include(GNUInstallDirs)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+
+# Tests, benchmarks and examples are ours to build only when cimpc is the top-level project,
+# so an add_subdirectory(cimpc) user gets the library targets and nothing else.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(cimpc_is_top_level ON)
+else()
+  set(cimpc_is_top_level OFF)
+endif()
+
+option(CIMPC_BUILD_TESTS "Build the Catch2 tests" ${cimpc_is_top_level})
+option(CIMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${cimpc_is_top_level})
+option(CIMPC_BUILD_EXAMPLES "Build the examples" ${cimpc_is_top_level})
+cmake_dependent_option(CIMPC_TEST_PACKAGING
+  "Add the CTest test that installs cimpc and builds tests/packaging against it"
+  ${cimpc_is_top_level} "CIMPC_BUILD_TESTS" OFF)
+option(CIMPC_WITH_IO "Provide cimpc::io (needs tinyxml2 and yaml-cpp)" ON)
+option(CIMPC_WITH_SUITESPARSE "Provide cimpc::suitesparse (needs CHOLMOD)" ON)
+option(CIMPC_WITH_MUJOCO "Use MuJoCo in tests and benchmarks when it is found" ON)
+option(CIMPC_WERROR "Turn warnings into errors on our own targets (CI sets ON)" OFF)
+option(CIMPC_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
+option(CIMPC_NATIVE "Compile our own targets with -march=native" OFF)
+option(CIMPC_INSTALL "Generate the install rules" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND cimpc_is_top_level)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  message(STATUS "cimpc: no CMAKE_BUILD_TYPE given, using Release")
+endif()
+
+# version.hpp is the single place C++ code reads the version from; keep it equal to project().
+file(STRINGS "${PROJECT_SOURCE_DIR}/include/cimpc/version.hpp" cimpc_version_lines
+     REGEX "^#define CIMPC_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX MATCH "CIMPC_VERSION_${part} ([0-9]+)" _ "${cimpc_version_lines}")
+  set(cimpc_header_${part} "${CMAKE_MATCH_1}")
+endforeach()
+set(cimpc_header_version "${cimpc_header_MAJOR}.${cimpc_header_MINOR}.${cimpc_header_PATCH}")
+if(NOT cimpc_header_version VERSION_EQUAL PROJECT_VERSION)
+  message(FATAL_ERROR "include/cimpc/version.hpp says ${cimpc_header_version}, "
+                      "CMakeLists.txt says ${PROJECT_VERSION}")
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies: system packages only, nothing downloaded at configure time.
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+
+if(CIMPC_WITH_IO)
+  find_package(tinyxml2 CONFIG REQUIRED)
+  find_package(yaml-cpp CONFIG REQUIRED)
+  # yaml-cpp 0.7 (Debian 12) exports `yaml-cpp`; 0.8 adds the namespaced name.
+  if(TARGET yaml-cpp::yaml-cpp)
+    set(cimpc_yaml_target yaml-cpp::yaml-cpp)
+  else()
+    set(cimpc_yaml_target yaml-cpp)
+  endif()
+endif()
+
+if(CIMPC_WITH_SUITESPARSE)
+  find_package(CHOLMOD REQUIRED)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Library targets. All INTERFACE: the library is header-only.
+add_library(cimpc INTERFACE)
+add_library(cimpc::cimpc ALIAS cimpc)
+target_compile_features(cimpc INTERFACE cxx_std_20)
+target_include_directories(cimpc INTERFACE
+  "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_link_libraries(cimpc INTERFACE Eigen3::Eigen)
+
+if(CIMPC_WITH_IO)
+  add_library(cimpc_io INTERFACE)
+  add_library(cimpc::io ALIAS cimpc_io)
+  set_target_properties(cimpc_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(cimpc_io INTERFACE cimpc tinyxml2::tinyxml2 ${cimpc_yaml_target})
+endif()
+
+if(CIMPC_WITH_SUITESPARSE)
+  add_library(cimpc_suitesparse INTERFACE)
+  add_library(cimpc::suitesparse ALIAS cimpc_suitesparse)
+  set_target_properties(cimpc_suitesparse PROPERTIES EXPORT_NAME suitesparse)
+  target_link_libraries(cimpc_suitesparse INTERFACE cimpc CHOLMOD::CHOLMOD)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Flags for our own tests, benchmarks and examples; never put on the interface targets.
+function(cimpc_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CIMPC_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(CIMPC_SANITIZE)
+    set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_compile_options(${target} PRIVATE ${_san})
+    target_link_options(${target} PRIVATE ${_san})
+  endif()
+  if(CIMPC_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()
+
+if(CIMPC_BUILD_TESTS OR CIMPC_BUILD_BENCHMARKS OR CIMPC_BUILD_EXAMPLES)
+  if(CIMPC_WITH_MUJOCO)
+    find_package(MuJoCo)
+  endif()
+  # Links MuJoCo into an own target and tells the code, when MuJoCo was found.
+  function(cimpc_link_mujoco target)
+    if(TARGET MuJoCo::MuJoCo)
+      target_link_libraries(${target} PRIVATE MuJoCo::MuJoCo)
+      target_compile_definitions(${target} PRIVATE CIMPC_HAS_MUJOCO=1)
+    endif()
+  endfunction()
+  # Links every cimpc target this configuration provides.
+  function(cimpc_link_all target)
+    target_link_libraries(${target} PRIVATE cimpc::cimpc)
+    if(TARGET cimpc::io)
+      target_link_libraries(${target} PRIVATE cimpc::io)
+    endif()
+    if(TARGET cimpc::suitesparse)
+      target_link_libraries(${target} PRIVATE cimpc::suitesparse)
+    endif()
+  endfunction()
+  cmake_path(SET cimpc_shared_models_dir NORMALIZE "${PROJECT_SOURCE_DIR}/../shared/models")
+endif()
+
+if(CIMPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CIMPC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(CIMPC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install: headers, export sets (one per component), package config, version, pkg-config.
+if(CIMPC_INSTALL)
+  set(CIMPC_INSTALL_CMAKEDIR "${CMAKE_INSTALL_DATADIR}/cimpc/cmake"
+      CACHE STRING "Where cimpcConfig.cmake is installed, relative to the prefix")
+  set(CIMPC_INSTALL_PKGCONFIGDIR "${CMAKE_INSTALL_DATADIR}/pkgconfig"
+      CACHE STRING "Where cimpc.pc is installed, relative to the prefix")
+
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/cimpc"
+          DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*.hxx")
+
+  install(TARGETS cimpc EXPORT cimpcTargets)
+  install(EXPORT cimpcTargets NAMESPACE cimpc:: DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+  if(CIMPC_WITH_IO)
+    install(TARGETS cimpc_io EXPORT cimpcIoTargets)
+    install(EXPORT cimpcIoTargets NAMESPACE cimpc:: DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+  endif()
+  if(CIMPC_WITH_SUITESPARSE)
+    install(TARGETS cimpc_suitesparse EXPORT cimpcSuiteSparseTargets)
+    install(EXPORT cimpcSuiteSparseTargets NAMESPACE cimpc::
+            DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+    install(FILES "${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake"
+            DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+  endif()
+
+  configure_package_config_file(
+    "${PROJECT_SOURCE_DIR}/cmake/cimpcConfig.cmake.in"
+    "${PROJECT_BINARY_DIR}/cimpcConfig.cmake"
+    INSTALL_DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+  write_basic_package_version_file(
+    "${PROJECT_BINARY_DIR}/cimpcConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion
+    ARCH_INDEPENDENT)
+  install(FILES "${PROJECT_BINARY_DIR}/cimpcConfig.cmake"
+                "${PROJECT_BINARY_DIR}/cimpcConfigVersion.cmake"
+          DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+
+  # The .pc file finds its prefix from its own location (${pcfiledir}), so an install moved or
+  # made with `cmake --install --prefix` still points at its own headers.
+  if(IS_ABSOLUTE "${CIMPC_INSTALL_PKGCONFIGDIR}")
+    set(cimpc_pc_prefix "${CMAKE_INSTALL_PREFIX}")
+  else()
+    file(RELATIVE_PATH cimpc_pc_up "/${CIMPC_INSTALL_PKGCONFIGDIR}" "/")
+    string(REGEX REPLACE "/$" "" cimpc_pc_up "${cimpc_pc_up}")
+    set(cimpc_pc_prefix "\${pcfiledir}/${cimpc_pc_up}")
+  endif()
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+    set(cimpc_pc_includedir "${CMAKE_INSTALL_INCLUDEDIR}")
+  else()
+    set(cimpc_pc_includedir "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+  endif()
+  configure_file("${PROJECT_SOURCE_DIR}/cmake/cimpc.pc.in" "${PROJECT_BINARY_DIR}/cimpc.pc" @ONLY)
+  install(FILES "${PROJECT_BINARY_DIR}/cimpc.pc" DESTINATION "${CIMPC_INSTALL_PKGCONFIGDIR}")
+endif()

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Installs what cimpc needs to build and test, from Debian's packages. Idempotent: when every
+# required package is already installed, apt is not touched, so reruns take well under a second.
+set -euo pipefail
+
+required=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libtinyxml2-dev libyaml-cpp-dev libsuitesparse-dev libmujoco-dev
+  catch2 libbenchmark-dev libcli11-dev
+)
+# Optional: command -> package. Used by the HTML replay test; a failure only warns.
+optional_commands=(chromium node npm)
+optional_packages=(chromium nodejs npm)
+# An optional install is attempted once per machine, not on every run.
+optional_stamp="/var/tmp/cimpc-setup-optional-tried"
+
+if [[ "$(id -u)" -eq 0 ]]; then
+  sudo_cmd=()
+elif command -v sudo >/dev/null 2>&1; then
+  sudo_cmd=(sudo)
+else
+  echo "setup.sh: not root and no sudo; install by hand: ${required[*]}" >&2
+  exit 1
+fi
+apt_get() {
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get -y -q \
+    -o Dpkg::Options::=--force-confdef -o Dpkg::Options::=--force-confold "$@" </dev/null
+}
+
+missing=()
+for pkg in "${required[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$pkg")
+  fi
+done
+
+missing_optional=()
+for i in "${!optional_commands[@]}"; do
+  if ! command -v "${optional_commands[$i]}" >/dev/null 2>&1; then
+    missing_optional+=("${optional_packages[$i]}")
+  fi
+done
+if [[ -e "$optional_stamp" && ${#missing[@]} -eq 0 ]]; then
+  missing_optional=()
+fi
+
+if [[ ${#missing[@]} -eq 0 && ${#missing_optional[@]} -eq 0 ]]; then
+  echo "setup.sh: all required packages are installed"
+  exit 0
+fi
+
+echo "setup.sh: apt-get update"
+apt_get update
+
+if [[ ${#missing[@]} -gt 0 ]]; then
+  echo "setup.sh: installing ${missing[*]}"
+  apt_get install --no-install-recommends "${missing[@]}"
+fi
+
+# One at a time, so a missing optional package does not stop the others.
+for pkg in "${missing_optional[@]}"; do
+  echo "setup.sh: installing optional $pkg"
+  if ! apt_get install --no-install-recommends "$pkg"; then
+    echo "setup.sh: WARNING: optional package $pkg could not be installed;" \
+         "the tests that need it will be skipped" >&2
+  fi
+done
+if [[ ${#missing_optional[@]} -gt 0 ]]; then
+  "${sudo_cmd[@]}" touch "$optional_stamp" 2>/dev/null || true
+fi
+echo "setup.sh: done"

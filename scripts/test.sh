@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Sets up the machine, builds everything with assertions on and runs every CTest test.
+#
+#   bash scripts/test.sh                    # build/ : RelWithDebInfo (-O2, asserts on)
+#   CIMPC_SANITIZE=1 bash scripts/test.sh   # build-asan/ : Debug -O1, ASan + UBSan, no packaging
+#
+# Environment: CIMPC_WERROR=ON turns warnings into errors (CI), CIMPC_JOBS (default 2) sets
+# the build and test parallelism, CIMPC_BUILD_DIR overrides the build folder.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+jobs="${CIMPC_JOBS:-2}"
+werror="${CIMPC_WERROR:-OFF}"
+case "${werror,,}" in 1|on|yes|true) werror=ON ;; *) werror=OFF ;; esac
+sanitize="${CIMPC_SANITIZE:-0}"
+case "${sanitize,,}" in 1|on|yes|true) sanitize=1 ;; *) sanitize=0 ;; esac
+
+bash scripts/setup.sh
+
+if [[ "$sanitize" == 1 ]]; then
+  build_dir="${CIMPC_BUILD_DIR:-build-asan}"
+  config_args=(
+    -DCMAKE_BUILD_TYPE=Debug
+    "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1"
+    -DCIMPC_SANITIZE=ON
+    -DCIMPC_TEST_PACKAGING=OFF
+    # Benchmarks are not run here; building them under the sanitizers only costs time.
+    -DCIMPC_BUILD_BENCHMARKS=OFF
+  )
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+else
+  build_dir="${CIMPC_BUILD_DIR:-build}"
+  config_args=(
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    # CMake's RelWithDebInfo adds -DNDEBUG; drop it so CIMPC_ASSERT and Eigen's asserts run.
+    # -g1 keeps line tables for backtraces at a fraction of the cost of full debug info.
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1"
+    -DCIMPC_SANITIZE=OFF
+    -DCIMPC_TEST_PACKAGING=ON
+  )
+fi
+
+start=$SECONDS
+echo "test.sh: configure $build_dir (CIMPC_WERROR=$werror, sanitize=$sanitize)"
+cmake -S . -B "$build_dir" -DCIMPC_WERROR="$werror" -DCIMPC_BUILD_TESTS=ON \
+  -DCIMPC_BUILD_EXAMPLES=ON "${config_args[@]}"
+
+echo "test.sh: build $build_dir with $jobs jobs"
+cmake --build "$build_dir" -j "$jobs"
+built=$SECONDS
+
+echo "test.sh: ctest $build_dir"
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+echo "test.sh: build $((built - start)) s, tests $((SECONDS - built)) s"
