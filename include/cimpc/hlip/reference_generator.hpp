@@ -1,0 +1,512 @@
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cimpc/core/assert.hpp"
+#include "cimpc/core/exceptions.hpp"
+#include "cimpc/hlip/blending.hpp"
+#include "cimpc/hlip/common.hpp"
+#include "cimpc/hlip/gait.hpp"
+#include "cimpc/hlip/hlip3d.hpp"
+#include "cimpc/hlip/leg_inverse_kinematics.hpp"
+
+/// Closed-form pieces of the Achilles whole-body reference (hlip-reference §6-§9): task-space
+/// targets per knot from the HLIP plan, leg IK, the base reference from the commands, the
+/// standing reference, the blend, and make_whole_body_reference() that chains them.
+/// Everything is in the cimpc layout (style.md §7):
+///   q = [quat w,x,y,z (0-3), base xyz (4-6), left leg (7-11), left arm (12-15),
+///        right leg (16-20), right arm (21-24)],  nq = 25;
+///   v = [base angular velocity in W (0-2), base linear velocity in W (3-5), joint rates (6-23)],
+///        nv = 24, joint j's rate at v index (q index - 1).
+/// No multibody model is needed: the true COM is an input, the feet come from the closed-form
+/// leg kinematics. Every "as coded" behaviour of §15 is an option whose default is the code's.
+namespace cimpc::hlip {
+
+/// Index layout of the Achilles q and v.
+namespace achilles {
+inline constexpr int kNq = 25;
+inline constexpr int kNv = 24;
+inline constexpr int kQuaternionQ = 0;
+inline constexpr int kBasePositionQ = 4;
+inline constexpr int kLeftLegQ = 7;
+inline constexpr int kLeftArmQ = 12;
+inline constexpr int kRightLegQ = 16;
+inline constexpr int kRightArmQ = 21;
+inline constexpr int kBaseAngularV = 0;
+inline constexpr int kBaseLinearV = 3;
+inline constexpr int kLeftLegV = 6;
+inline constexpr int kLeftArmV = 11;
+inline constexpr int kRightLegV = 15;
+inline constexpr int kRightArmV = 20;
+inline constexpr int kLegSize = 5;
+inline constexpr int kArmSize = 4;
+
+constexpr int leg_q_index(Foot side) { return side == Foot::kLeft ? kLeftLegQ : kRightLegQ; }
+constexpr int leg_v_index(Foot side) { return side == Foot::kLeft ? kLeftLegV : kRightLegV; }
+
+/// Standing configuration q0 of paper-config.yaml (size 25): base pitched 0.0062 rad at
+/// z = 0.9501, legs (0, -/+0.0002, -0.4752, 1.0012, -0.5245), shoulder pitch 0.0001.
+template <typename Scalar>
+VectorX<Scalar> standing_configuration() {
+  VectorX<Scalar> q(kNq);
+  q << 1.0, -0.0, 0.0031, -0.0,                //
+      0.0, 0.0, 0.9501,                        //
+      0.0, -0.0002, -0.4752, 1.0012, -0.5245,  //
+      0.0001, 0.0, 0.0, 0.0,                   //
+      -0.0, 0.0002, -0.4752, 1.0012, -0.5245,  //
+      0.0001, 0.0, 0.0, 0.0;
+  return q;
+}
+}  // namespace achilles
+
+/// Foot-frame poses (ankle axis) of both legs in W from q, by the closed-form leg kinematics:
+/// p_WF = p_WB + R_WB (H_s + d), yaw from R_WB R_TF. Feeds the gait clock (§4.1).
+/// @param q configuration, size 25; its base quaternion must be unit within quaternion_tolerance
+///        (1e-4 by default: the paper's q0 is rounded to 4 decimals, norm 1 + 4.8e-6); the
+///        rotation is computed from the quaternion divided by its norm
+/// @throws DimensionError on size, NumericalError on non-finite q, Error on a non-unit quaternion
+template <typename Scalar>
+std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> foot_poses_from_configuration(
+    const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q, const AchillesLegGeometryTpl<Scalar>& geometry,
+    const Scalar& quaternion_tolerance = Scalar(1e-4)) {
+  using std::abs;
+  CIMPC_CHECK_SIZE(q.size(), achilles::kNq, "q");
+  internal::check_finite_vector(q, "q");
+  const Quaternion4<Scalar> quat = q.template segment<4>(achilles::kQuaternionQ);
+  CIMPC_CHECK(abs(quat.norm() - Scalar(1)) <= quaternion_tolerance,
+              "hlip: base quaternion of q is not unit (norm " << quat.norm() << ")");
+  const Matrix3<Scalar> R_WB = internal::quaternion_to_rotation(Quaternion4<Scalar>(quat.normalized()));
+  const Vector3<Scalar> p_WB = q.template segment<3>(achilles::kBasePositionQ);
+  std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> feet;
+  for (Foot side : {Foot::kLeft, Foot::kRight}) {
+    const LegAnglesTpl<Scalar> angles = q.template segment<5>(achilles::leg_q_index(side));
+    const LegPoseTpl<Scalar> leg = leg_forward_kinematics(angles, geometry);
+    FootPoseTpl<Scalar>& foot = side == Foot::kLeft ? feet.first : feet.second;
+    foot.p_W = p_WB + R_WB * (geometry.hip_center_T(side) + leg.d_T);
+    foot.yaw = internal::yaw_of_rotation(Matrix3<Scalar>(R_WB * leg.R_TF));
+  }
+  return feet;
+}
+
+/// World position of the torso-fixed COM point static_com: p_WB + R_WB c_T.
+template <typename Scalar>
+Vector3<Scalar> static_com_position(const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q,
+                                    const AchillesLegGeometryTpl<Scalar>& geometry) {
+  CIMPC_CHECK_SIZE(q.size(), achilles::kNq, "q");
+  internal::check_finite_vector(q, "q");
+  const Quaternion4<Scalar> quat = q.template segment<4>(achilles::kQuaternionQ);
+  CIMPC_CHECK(quat.norm() > Scalar(0), "hlip: base quaternion of q is zero");
+  return q.template segment<3>(achilles::kBasePositionQ) +
+         internal::quaternion_to_rotation(Quaternion4<Scalar>(quat.normalized())) *
+             geometry.static_com_T;
+}
+
+/// Task-space targets at one knot (§6.1): the paper's output y, in the world.
+template <typename Scalar>
+struct KnotTargetsTpl {
+  Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();    ///< [m] static_com point target
+  Vector3<Scalar> p_torso_W = Vector3<Scalar>::Zero();  ///< [m] COM point + R_z(psi) p_torso_com
+  Quaternion4<Scalar> quat_torso = Quaternion4<Scalar>(Scalar(1), Scalar(0), Scalar(0), Scalar(0));
+  Scalar yaw = Scalar(0);                                 ///< [rad] torso and foot heading psi_st
+  Vector3<Scalar> p_left_foot_W = Vector3<Scalar>::Zero();   ///< [m] left foot frame
+  Vector3<Scalar> p_right_foot_W = Vector3<Scalar>::Zero();  ///< [m] right foot frame
+  Foot stance = Foot::kRight;
+};
+using KnotTargets = KnotTargetsTpl<double>;
+
+/// Targets of one knot: COM point s + R_z(psi)(p_x, p_y, 0) + (0, 0, z0); upright torso with
+/// yaw psi at COM point - R_z(psi) c_T; stance foot at s, swing foot on its Bezier curve.
+template <typename Scalar>
+KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot, const Scalar& yaw,
+                                    const AchillesLegGeometryTpl<Scalar>& geometry) {
+  KnotTargetsTpl<Scalar> out;
+  out.yaw = yaw;
+  out.p_com_W = knot.p_com_W;
+  out.quat_torso = internal::yaw_quaternion(yaw);
+  out.p_torso_W = knot.p_com_W - internal::rot_z(yaw) * geometry.static_com_T;
+  out.stance = knot.stance;
+  out.p_left_foot_W = knot.stance == Foot::kLeft ? knot.p_stance_W : knot.p_swing_W;
+  out.p_right_foot_W = knot.stance == Foot::kLeft ? knot.p_swing_W : knot.p_stance_W;
+  return out;
+}
+
+/// Leg IK of one knot for a flat foot heading with the torso (x_hat = e_x in the torso frame):
+/// d = R_z(psi)^T (p_foot - p_com) + c_T - H_s (§6.1-§6.2).
+template <typename Scalar>
+LegIkResultTpl<Scalar> knot_leg_ik(const KnotTargetsTpl<Scalar>& targets, Foot side,
+                                   const AchillesLegGeometryTpl<Scalar>& geometry,
+                                   IkFailurePolicy policy) {
+  const Vector3<Scalar>& p_foot = side == Foot::kLeft ? targets.p_left_foot_W
+                                                      : targets.p_right_foot_W;
+  const Vector3<Scalar> p_foot_com = internal::rot_z(targets.yaw).transpose() *
+                                     (p_foot - targets.p_com_W);
+  const Vector3<Scalar> d = p_foot_com + geometry.static_com_T - geometry.hip_center_T(side);
+  return leg_inverse_kinematics(d, Vector3<Scalar>(Vector3<Scalar>::UnitX()), geometry, policy);
+}
+
+/// How the base reference is propagated from the commands (§7).
+enum class BaseReferenceMode {
+  kScripted,  ///< identity quaternion, position (x0 + vx t, y0 + vy t), world-frame commands
+  kGamepad,   ///< quaternion yaw psi_st + wz t, velocity R_z(psi_st)(vx, vy)
+};
+
+/// Base-height reference convention (§7).
+enum class BaseHeightConvention {
+  kAsCoded,         ///< z0 + 0.28: z0 read as height above the floor
+  kAnkleCorrected,  ///< z0 + 0.28 + ankle height 0.05159: consistent with the leg angles
+};
+
+/// What the generator does when a knot's leg IK fails (§6.2).
+enum class IkFailureHandling {
+  kReusePrevious,  ///< as coded: reuse the previous knot's angles (previous tick's at knot 0)
+  kClamp,          ///< clamp reach and angles (IkFailurePolicy::kClamp), smoother
+};
+
+/// Arm entries of the references (§9).
+enum class ArmReference {
+  kZero,      ///< as coded: arms 0 in q and v
+  kStanding,  ///< arms held at the standing configuration's values
+};
+
+/// Base angular-velocity reference (§7).
+enum class BaseAngularVelocity {
+  kFromIkQuaternion,  ///< as coded: finite difference of the IK quaternion (zero; no turning)
+  kFromBaseReference, ///< finite difference of the base reference quaternion (w_z when turning)
+};
+
+/// Options of the whole-body reference; defaults are the code's (faithful) behaviour.
+template <typename Scalar>
+struct ReferenceOptionsTpl {
+  int num_intervals = 20;     ///< N (MPC.num_steps); N + 1 knots
+  Scalar dt = Scalar(0.05);   ///< [s] knot spacing (MPC.dt)
+  BaseReferenceMode base_mode = BaseReferenceMode::kScripted;
+  BaseHeightConvention base_height = BaseHeightConvention::kAsCoded;
+  IkFailureHandling ik_failure = IkFailureHandling::kReusePrevious;
+  ArmReference arms = ArmReference::kZero;
+  BaseAngularVelocity base_angular_velocity = BaseAngularVelocity::kFromIkQuaternion;
+  /// if set, alpha is this value instead of alpha(phi) (1 gives the HLIP reference, 0 standing)
+  std::optional<Scalar> alpha_override;
+};
+using ReferenceOptions = ReferenceOptionsTpl<double>;
+
+/// N + 1 knots of q (size 25) and v (size 24).
+template <typename Scalar>
+struct ReferenceTrajectoryTpl {
+  std::vector<VectorX<Scalar>> q;
+  std::vector<VectorX<Scalar>> v;
+  int num_knots() const { return static_cast<int>(q.size()); }
+};
+using ReferenceTrajectory = ReferenceTrajectoryTpl<double>;
+
+/// Base pose and linear velocity reference at time t_i = i dt (§7).
+template <typename Scalar>
+struct BaseReferenceKnotTpl {
+  Quaternion4<Scalar> quat = Quaternion4<Scalar>(Scalar(1), Scalar(0), Scalar(0), Scalar(0));
+  Vector3<Scalar> p_W = Vector3<Scalar>::Zero();  ///< [m] base origin
+  Vector3<Scalar> v_W = Vector3<Scalar>::Zero();  ///< [m/s] base linear velocity, z = 0
+};
+
+/// Base reference at t_i (§7). The height is z0 + 0.28 (as coded) or z0 + 0.28 + ankle height.
+/// @param x0, y0 measured base position [m]; yaw_stance psi_st (gamepad mode)
+template <typename Scalar>
+BaseReferenceKnotTpl<Scalar> base_reference_knot(const Scalar& t_i, const Scalar& x0,
+                                                 const Scalar& y0,
+                                                 const HlipCommandTpl<Scalar>& command,
+                                                 const Scalar& yaw_stance,
+                                                 const ReferenceOptionsTpl<Scalar>& options,
+                                                 const AchillesLegGeometryTpl<Scalar>& geometry) {
+  BaseReferenceKnotTpl<Scalar> out;
+  Scalar z = command.z0 - geometry.static_com_T.z();
+  if (options.base_height == BaseHeightConvention::kAnkleCorrected) z += geometry.ankle_height;
+  Vector2<Scalar> v_xy(command.vx, command.vy);
+  if (options.base_mode == BaseReferenceMode::kGamepad) {
+    // rotation about world z: R_z(wz t) * q_yaw(psi_st)
+    out.quat = internal::yaw_quaternion(yaw_stance + command.wz * t_i);
+    v_xy = internal::rot_2d(yaw_stance) * v_xy;
+  }
+  out.p_W = Vector3<Scalar>(x0 + v_xy(0) * t_i, y0 + v_xy(1) * t_i, z);
+  out.v_W = Vector3<Scalar>(v_xy(0), v_xy(1), Scalar(0));
+  return out;
+}
+
+/// Forward-difference velocities of a knot sequence (§6.3): v_k = (q_{k+1} - q_k)/dt for
+/// k < N, v_N = v_{N-1}; the base angular velocity is log(q_{k+1} (x) q_k^*)/dt, which is the
+/// world-frame rate (the code's log(q_k^* (x) q_{k+1}) agrees for the yaw-only quaternions here).
+template <typename Scalar>
+std::vector<VectorX<Scalar>> finite_difference_velocities(const std::vector<VectorX<Scalar>>& q,
+                                                          const Scalar& dt) {
+  const std::size_t n = q.size();
+  std::vector<VectorX<Scalar>> v(n, VectorX<Scalar>::Zero(achilles::kNv));
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Quaternion4<Scalar> qa = q[k].template segment<4>(achilles::kQuaternionQ);
+    const Quaternion4<Scalar> qb = q[k + 1].template segment<4>(achilles::kQuaternionQ);
+    v[k].template segment<3>(achilles::kBaseAngularV) =
+        internal::quaternion_log(internal::quaternion_multiply(qb, internal::quaternion_conjugate(qa))) /
+        dt;
+    v[k].template segment<3>(achilles::kBaseLinearV) =
+        (q[k + 1].template segment<3>(achilles::kBasePositionQ) -
+         q[k].template segment<3>(achilles::kBasePositionQ)) /
+        dt;
+    v[k].template tail<18>() = (q[k + 1].template tail<18>() - q[k].template tail<18>()) / dt;
+  }
+  if (n >= 2) v[n - 1] = v[n - 2];
+  return v;
+}
+
+/// Standing reference x_S (§8): q_standing's legs, arms per option, base per §7 at every knot;
+/// velocity zero except the commanded base linear velocity.
+/// @param q_standing standing configuration, size 25 (e.g. achilles::standing_configuration())
+template <typename Scalar>
+ReferenceTrajectoryTpl<Scalar> make_standing_reference(
+    const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing, const Scalar& x0, const Scalar& y0,
+    const HlipCommandTpl<Scalar>& command, const Scalar& yaw_stance,
+    const ReferenceOptionsTpl<Scalar>& options, const AchillesLegGeometryTpl<Scalar>& geometry) {
+  CIMPC_CHECK_SIZE(q_standing.size(), achilles::kNq, "q_standing");
+  internal::check_finite_vector(q_standing, "q_standing");
+  internal::check_finite(x0, "x0");
+  internal::check_finite(y0, "y0");
+  internal::check_finite(yaw_stance, "yaw_stance");
+  if (options.num_intervals < 1) throw ConfigError("hlip: reference needs num_intervals >= 1");
+  if (!(options.dt > Scalar(0))) throw ConfigError("hlip: reference dt must be positive");
+
+  ReferenceTrajectoryTpl<Scalar> out;
+  const int n = options.num_intervals + 1;
+  out.q.assign(static_cast<std::size_t>(n), q_standing);
+  out.v.assign(static_cast<std::size_t>(n), VectorX<Scalar>::Zero(achilles::kNv));
+  for (int i = 0; i < n; ++i) {
+    VectorX<Scalar>& q = out.q[static_cast<std::size_t>(i)];
+    VectorX<Scalar>& v = out.v[static_cast<std::size_t>(i)];
+    const auto base = base_reference_knot(Scalar(i) * options.dt, x0, y0, command, yaw_stance,
+                                          options, geometry);
+    q.template segment<4>(achilles::kQuaternionQ) = base.quat;
+    q.template segment<3>(achilles::kBasePositionQ) = base.p_W;
+    if (options.arms == ArmReference::kZero) {
+      q.template segment<4>(achilles::kLeftArmQ).setZero();
+      q.template segment<4>(achilles::kRightArmQ).setZero();
+    }
+    v.template segment<3>(achilles::kBaseLinearV) = base.v_W;
+  }
+  return out;
+}
+
+/// The HLIP reference x_H with what the IK did at each knot.
+template <typename Scalar>
+struct HlipReferenceTpl {
+  ReferenceTrajectoryTpl<Scalar> trajectory;
+  std::vector<KnotTargetsTpl<Scalar>> targets;  ///< task-space targets per knot
+  std::vector<IkStatus> left_status;            ///< per knot
+  std::vector<IkStatus> right_status;           ///< per knot
+  int ik_failures = 0;  ///< knots x legs where the IK failed (reused the previous angles)
+  int ik_clamped = 0;   ///< knots x legs where the IK clamped
+};
+
+/// HLIP reference x_H (§6.1-§6.3, §7): targets from the plan, leg IK per knot, IK torso pose,
+/// forward-difference velocities, then the base pose and linear velocity overwritten by §7.
+/// @param previous_legs (left, right) angles of the previous tick's last knot, reused by
+///        kReusePrevious when knot 0 fails; the standing legs are used when absent
+template <typename Scalar>
+HlipReferenceTpl<Scalar> make_hlip_reference(
+    const HybridSolutionTpl<Scalar>& plan, const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing,
+    const Scalar& x0, const Scalar& y0, const ReferenceOptionsTpl<Scalar>& options,
+    const AchillesLegGeometryTpl<Scalar>& geometry,
+    const std::optional<std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>>& previous_legs =
+        std::nullopt) {
+  CIMPC_CHECK_SIZE(q_standing.size(), achilles::kNq, "q_standing");
+  CIMPC_CHECK_SIZE(plan.knots.size(), options.num_intervals + 1, "plan.knots");
+  const HlipCommandTpl<Scalar>& command = plan.command.command;
+  const IkFailurePolicy policy = options.ik_failure == IkFailureHandling::kClamp
+                                     ? IkFailurePolicy::kClamp
+                                     : IkFailurePolicy::kReportFailure;
+
+  HlipReferenceTpl<Scalar> out;
+  const std::size_t n = plan.knots.size();
+  std::vector<VectorX<Scalar>>& q = out.trajectory.q;
+  q.assign(n, q_standing);
+  LegAnglesTpl<Scalar> last_left = q_standing.template segment<5>(achilles::kLeftLegQ);
+  LegAnglesTpl<Scalar> last_right = q_standing.template segment<5>(achilles::kRightLegQ);
+  if (previous_legs) {
+    last_left = previous_legs->first;
+    last_right = previous_legs->second;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    // task-space targets and the IK torso pose (§6.1)
+    const KnotTargetsTpl<Scalar> targets = knot_targets(plan.knots[k], plan.yaw, geometry);
+    out.targets.push_back(targets);
+    q[k].template segment<4>(achilles::kQuaternionQ) = targets.quat_torso;
+    q[k].template segment<3>(achilles::kBasePositionQ) = targets.p_torso_W;
+    if (options.arms == ArmReference::kZero) {
+      q[k].template segment<4>(achilles::kLeftArmQ).setZero();
+      q[k].template segment<4>(achilles::kRightArmQ).setZero();
+    }
+    // leg IK with the failure policy (§6.2)
+    for (Foot side : {Foot::kLeft, Foot::kRight}) {
+      const LegIkResultTpl<Scalar> ik = knot_leg_ik(targets, side, geometry, policy);
+      LegAnglesTpl<Scalar>& last = side == Foot::kLeft ? last_left : last_right;
+      if (ik.status == IkStatus::kFailed) {
+        ++out.ik_failures;
+      } else {
+        if (ik.status == IkStatus::kClamped) ++out.ik_clamped;
+        last = ik.q;
+      }
+      q[k].template segment<5>(achilles::leg_q_index(side)) = last;
+      (side == Foot::kLeft ? out.left_status : out.right_status).push_back(ik.status);
+    }
+  }
+
+  // forward differences on the IK configuration (§6.3)
+  out.trajectory.v = finite_difference_velocities(q, options.dt);
+
+  // overwrite the base with the command-driven upright pose (§7)
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto base = base_reference_knot(Scalar(k) * options.dt, x0, y0, command, plan.yaw,
+                                          options, geometry);
+    q[k].template segment<4>(achilles::kQuaternionQ) = base.quat;
+    q[k].template segment<3>(achilles::kBasePositionQ) = base.p_W;
+    out.trajectory.v[k].template segment<3>(achilles::kBaseLinearV) = base.v_W;
+  }
+  if (options.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
+    const auto v_base = finite_difference_velocities(q, options.dt);
+    for (std::size_t k = 0; k < n; ++k) {
+      out.trajectory.v[k].template segment<3>(achilles::kBaseAngularV) =
+          v_base[k].template segment<3>(achilles::kBaseAngularV);
+    }
+  }
+  return out;
+}
+
+/// x_ref = alpha x_H + (1 - alpha) x_S on the base and leg entries (q 0-11, 16-20; v 0-10,
+/// 15-19); the arms are taken from the standing reference (§9). The blended quaternion is
+/// renormalized, a no-op when both are equal, which §7 makes the case.
+/// @param alpha blend weight in [0, 1]
+template <typename Scalar>
+ReferenceTrajectoryTpl<Scalar> blend_references(const Scalar& alpha,
+                                                const ReferenceTrajectoryTpl<Scalar>& hlip,
+                                                const ReferenceTrajectoryTpl<Scalar>& standing) {
+  internal::check_finite(alpha, "alpha");
+  CIMPC_CHECK(alpha >= Scalar(0) && alpha <= Scalar(1), "hlip: alpha must be in [0, 1]");
+  CIMPC_CHECK_SIZE(hlip.q.size(), standing.q.size(), "hlip.q");
+  CIMPC_CHECK_SIZE(hlip.v.size(), standing.v.size(), "hlip.v");
+  ReferenceTrajectoryTpl<Scalar> out = standing;
+  const auto mix = [&](VectorX<Scalar>& dst, const VectorX<Scalar>& h, const VectorX<Scalar>& s,
+                       int start, int size) {
+    dst.segment(start, size) = alpha * h.segment(start, size) + (Scalar(1) - alpha) * s.segment(start, size);
+  };
+  for (std::size_t k = 0; k < out.q.size(); ++k) {
+    CIMPC_CHECK_SIZE(hlip.q[k].size(), achilles::kNq, "hlip.q[k]");
+    CIMPC_CHECK_SIZE(standing.q[k].size(), achilles::kNq, "standing.q[k]");
+    CIMPC_CHECK_SIZE(hlip.v[k].size(), achilles::kNv, "hlip.v[k]");
+    CIMPC_CHECK_SIZE(standing.v[k].size(), achilles::kNv, "standing.v[k]");
+    mix(out.q[k], hlip.q[k], standing.q[k], 0, 12);
+    mix(out.q[k], hlip.q[k], standing.q[k], achilles::kRightLegQ, achilles::kLegSize);
+    mix(out.v[k], hlip.v[k], standing.v[k], 0, 11);
+    mix(out.v[k], hlip.v[k], standing.v[k], achilles::kRightLegV, achilles::kLegSize);
+    out.q[k].template segment<4>(achilles::kQuaternionQ).normalize();
+  }
+  return out;
+}
+
+/// Measured state given to the generator.
+template <typename Scalar>
+struct MeasuredStateTpl {
+  VectorX<Scalar> q;  ///< size 25; only the base position (x0, y0) is read
+  VectorX<Scalar> v;  ///< size 24; base velocities for phi (indices 2, 3, 4)
+  Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();  ///< [m] true whole-body COM
+  Vector3<Scalar> v_com_W = Vector3<Scalar>::Zero();  ///< [m/s] its velocity
+};
+using MeasuredState = MeasuredStateTpl<double>;
+
+/// All settings of the whole-body reference.
+template <typename Scalar>
+struct ReferenceGeneratorParametersTpl {
+  Hlip3dParametersTpl<Scalar> hlip;
+  BlendParametersTpl<Scalar> blend;
+  AchillesLegGeometryTpl<Scalar> geometry;
+  ReferenceOptionsTpl<Scalar> options;
+};
+using ReferenceGeneratorParameters = ReferenceGeneratorParametersTpl<double>;
+
+/// The whole-body reference and everything computed on the way.
+template <typename Scalar>
+struct WholeBodyReferenceTpl {
+  ReferenceTrajectoryTpl<Scalar> reference;  ///< x_ref: N + 1 knots of q (25) and v (24)
+  ReferenceTrajectoryTpl<Scalar> hlip;       ///< x_H
+  ReferenceTrajectoryTpl<Scalar> standing;   ///< x_S
+  HybridSolutionTpl<Scalar> plan;            ///< the HLIP plan (command report inside)
+  std::vector<KnotTargetsTpl<Scalar>> targets;
+  std::vector<IkStatus> left_ik_status;
+  std::vector<IkStatus> right_ik_status;
+  int ik_failures = 0;
+  int ik_clamped = 0;
+  Scalar phi = Scalar(0);    ///< blend argument
+  Scalar alpha = Scalar(0);  ///< blend weight used
+  /// (left, right) leg angles of the last knot, for the next tick's previous_legs
+  std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>> last_legs;
+};
+using WholeBodyReference = WholeBodyReferenceTpl<double>;
+
+/// Whole-body reference {x_ref}_k, k = 0..N (hlip-reference §1 step 4-6): plan the HLIP horizon,
+/// build x_H (targets, leg IK, finite differences, base from the commands) and x_S, then blend
+/// with alpha(phi). A pure function of (clock, measured state, command, settings). Allocates
+/// its outputs: call it once per controller tick, not inside solver iterations.
+/// Where state noise enters is the caller's choice: as coded, the noisy state goes here (and to
+/// the clock) while the MPC starts from the clean one (§13.6).
+/// @param q_standing standing configuration, size 25
+/// @throws DimensionError on sizes, NumericalError on non-finite input, ConfigError on settings
+template <typename Scalar>
+WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
+    const GaitClockTpl<Scalar>& clock, const MeasuredStateTpl<Scalar>& measured,
+    const HlipCommandTpl<Scalar>& command, const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing,
+    const ReferenceGeneratorParametersTpl<Scalar>& params,
+    const std::optional<std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>>& previous_legs =
+        std::nullopt) {
+  CIMPC_CHECK_SIZE(measured.q.size(), achilles::kNq, "measured.q");
+  CIMPC_CHECK_SIZE(measured.v.size(), achilles::kNv, "measured.v");
+  internal::check_finite_vector(measured.q, "measured.q");
+  internal::check_finite_vector(measured.v, "measured.v");
+  const ReferenceOptionsTpl<Scalar>& options = params.options;
+  if (!(options.dt > Scalar(0))) throw ConfigError("hlip: reference dt must be positive");
+  if (options.num_intervals < 1) throw ConfigError("hlip: reference needs num_intervals >= 1");
+
+  WholeBodyReferenceTpl<Scalar> out;
+  const Scalar x0 = measured.q(achilles::kBasePositionQ);
+  const Scalar y0 = measured.q(achilles::kBasePositionQ + 1);
+
+  // HLIP plan over the horizon (§4.4) and the HLIP reference (§6-§7)
+  out.plan = plan_horizon(clock, measured.p_com_W, measured.v_com_W, command,
+                          options.num_intervals, options.dt, params.hlip);
+  const HlipCommandTpl<Scalar>& cmd = out.plan.command.command;
+  HlipReferenceTpl<Scalar> hlip =
+      make_hlip_reference(out.plan, q_standing, x0, y0, options, params.geometry, previous_legs);
+  out.hlip = std::move(hlip.trajectory);
+  out.targets = std::move(hlip.targets);
+  out.left_ik_status = std::move(hlip.left_status);
+  out.right_ik_status = std::move(hlip.right_status);
+  out.ik_failures = hlip.ik_failures;
+  out.ik_clamped = hlip.ik_clamped;
+
+  // standing reference (§8)
+  out.standing =
+      make_standing_reference(q_standing, x0, y0, cmd, out.plan.yaw, options, params.geometry);
+
+  // blend weight from commands and measured base velocities (§9)
+  out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(achilles::kBaseLinearV),
+                      measured.v(achilles::kBaseLinearV + 1),
+                      measured.v(achilles::kBaseAngularV + 2), params.blend);
+  out.alpha = options.alpha_override ? *options.alpha_override
+                                     : blend_alpha(out.phi, params.blend.rho1, params.blend.rho2);
+  out.reference = blend_references(out.alpha, out.hlip, out.standing);
+
+  const VectorX<Scalar>& q_last = out.hlip.q.back();
+  out.last_legs = {q_last.template segment<5>(achilles::kLeftLegQ),
+                   q_last.template segment<5>(achilles::kRightLegQ)};
+  return out;
+}
+
+}  // namespace cimpc::hlip
