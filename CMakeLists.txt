@@ -31,9 +31,18 @@ option(CIMPC_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OF
 option(CIMPC_NATIVE "Compile our own targets with -march=native" OFF)
 option(CIMPC_INSTALL "Generate the install rules" ON)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND cimpc_is_top_level)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-  message(STATUS "cimpc: no CMAKE_BUILD_TYPE given, using Release")
+if(cimpc_is_top_level)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+    message(STATUS "cimpc: no CMAKE_BUILD_TYPE given, using Release")
+  endif()
+  # Our own targets compile as ISO C++20 (-std=c++20, not gnu++20), so GNU extensions fail here
+  # rather than in a user's build with another compiler.
+  if(NOT DEFINED CMAKE_CXX_EXTENSIONS)
+    set(CMAKE_CXX_EXTENSIONS OFF)
+  endif()
+  # For clangd and clang-tidy.
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 endif()
 
 # version.hpp is the single place C++ code reads the version from; keep it equal to project().
