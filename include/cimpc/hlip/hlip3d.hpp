@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 #include <numbers>
 #include <vector>
 
@@ -228,8 +229,8 @@ using HybridSolution = HybridSolutionTpl<double>;
 ///         Error if the clock has not started
 template <typename Scalar>
 HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
-                                       const Vector3<Scalar>& p_com_W,
-                                       const Vector3<Scalar>& v_com_W,
+                                       const Vector3<std::type_identity_t<Scalar>>& p_com_W,
+                                       const Vector3<std::type_identity_t<Scalar>>& v_com_W,
                                        const HlipCommandTpl<Scalar>& command, int num_intervals,
                                        const Scalar& dt,
                                        const Hlip3dParametersTpl<Scalar>& params) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 #include <string>
 
 #include <Eigen/Core>
@@ -135,8 +136,8 @@ using LegIkResult = LegIkResultTpl<double>;
 /// @param foot_x_T desired foot x axis, torso frame (normalized here; must be nonzero)
 /// @throws NumericalError on non-finite input; Error under kThrow for unreachable targets
 template <typename Scalar>
-LegIkResultTpl<Scalar> leg_inverse_kinematics(const Vector3<Scalar>& d_T,
-                                              const Vector3<Scalar>& foot_x_T,
+LegIkResultTpl<Scalar> leg_inverse_kinematics(const Vector3<std::type_identity_t<Scalar>>& d_T,
+                                              const Vector3<std::type_identity_t<Scalar>>& foot_x_T,
                                               const AchillesLegGeometryTpl<Scalar>& geometry,
                                               IkFailurePolicy policy = IkFailurePolicy::kClamp) {
   using std::acos;

@@ -66,6 +66,10 @@ VectorX<Scalar> standing_configuration() {
 }
 }  // namespace achilles
 
+/// (left, right) leg angles.
+template <typename Scalar>
+using LegAnglesPairTpl = std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>;
+
 /// Foot-frame poses (ankle axis) of both legs in W from q, by the closed-form leg kinematics:
 /// p_WF = p_WB + R_WB (H_s + d), yaw from R_WB R_TF. Feeds the gait clock (§4.1).
 /// @param q configuration, size 25; its base quaternion must be unit within quaternion_tolerance
@@ -261,7 +265,8 @@ std::vector<VectorX<Scalar>> finite_difference_velocities(const std::vector<Vect
 }
 
 /// Standing reference x_S (§8): q_standing's legs, arms per option, base per §7 at every knot;
-/// velocity zero except the commanded base linear velocity.
+/// velocity zero except the commanded base linear velocity (and, with kFromBaseReference, the
+/// base angular velocity of the turning base quaternion).
 /// @param q_standing standing configuration, size 25 (e.g. achilles::standing_configuration())
 template <typename Scalar>
 ReferenceTrajectoryTpl<Scalar> make_standing_reference(
@@ -293,6 +298,14 @@ ReferenceTrajectoryTpl<Scalar> make_standing_reference(
     }
     v.template segment<3>(achilles::kBaseLinearV) = base.v_W;
   }
+  if (options.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
+    const auto v_base = finite_difference_velocities(out.q, options.dt);
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      out.v[k].template segment<3>(achilles::kBaseAngularV) =
+          v_base[k].template segment<3>(achilles::kBaseAngularV);
+    }
+  }
   return out;
 }
 
@@ -316,7 +329,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     const HybridSolutionTpl<Scalar>& plan, const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing,
     const Scalar& x0, const Scalar& y0, const ReferenceOptionsTpl<Scalar>& options,
     const AchillesLegGeometryTpl<Scalar>& geometry,
-    const std::optional<std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>>& previous_legs =
+    const std::optional<LegAnglesPairTpl<std::type_identity_t<Scalar>>>& previous_legs =
         std::nullopt) {
   CIMPC_CHECK_SIZE(q_standing.size(), achilles::kNq, "q_standing");
   CIMPC_CHECK_SIZE(plan.knots.size(), options.num_intervals + 1, "plan.knots");
@@ -447,7 +460,7 @@ struct WholeBodyReferenceTpl {
   Scalar phi = Scalar(0);    ///< blend argument
   Scalar alpha = Scalar(0);  ///< blend weight used
   /// (left, right) leg angles of the last knot, for the next tick's previous_legs
-  std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>> last_legs;
+  LegAnglesPairTpl<Scalar> last_legs;
 };
 using WholeBodyReference = WholeBodyReferenceTpl<double>;
 
@@ -464,7 +477,7 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
     const GaitClockTpl<Scalar>& clock, const MeasuredStateTpl<Scalar>& measured,
     const HlipCommandTpl<Scalar>& command, const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing,
     const ReferenceGeneratorParametersTpl<Scalar>& params,
-    const std::optional<std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>>& previous_legs =
+    const std::optional<LegAnglesPairTpl<std::type_identity_t<Scalar>>>& previous_legs =
         std::nullopt) {
   CIMPC_CHECK_SIZE(measured.q.size(), achilles::kNq, "measured.q");
   CIMPC_CHECK_SIZE(measured.v.size(), achilles::kNv, "measured.v");

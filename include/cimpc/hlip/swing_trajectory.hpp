@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 #include <string>
 
 #include <Eigen/Core>
@@ -110,8 +111,9 @@ BezierControlPoints<Scalar> swing_control_points(const Vector3<Scalar>& u0,
 /// @param u0 lift-off point, uf touchdown target [m]
 /// @param phase time since the step started [s]
 template <typename Scalar>
-SwingSampleTpl<Scalar> swing_foot_trajectory(const Vector3<Scalar>& u0, const Vector3<Scalar>& uf,
-                                             const Scalar& phase, const Scalar& t_ssp,
+SwingSampleTpl<Scalar> swing_foot_trajectory(const Vector3<std::type_identity_t<Scalar>>& u0, const Vector3<std::type_identity_t<Scalar>>& uf,
+                                             const std::type_identity_t<Scalar>& phase,
+                                             const std::type_identity_t<Scalar>& t_ssp,
                                              const SwingParametersTpl<Scalar>& params) {
   internal::check_finite_vector(u0, "u0");
   internal::check_finite_vector(uf, "uf");
