@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,8 @@ const Model& achilles() {
 
 // README section 2, one row per joint in Drake's order
 struct JointRow {
-  const char* name;
-  const char* parent;  // body that carries the joint (torso is merged into base_link)
+  std::string link;    // child link; the joint is link + "_joint"
+  std::string parent;  // body that carries the joint (torso is merged into base_link)
   Vec3 offset;
   Vec3 axis;
   double lower, upper, effort, velocity, damping;
@@ -37,27 +38,26 @@ struct JointRow {
 
 std::vector<JointRow> readme_joints() {
   const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY(), z = Vec3::UnitZ();
+  const double pi = std::numbers::pi;
   return {
-      {"left_hip_yaw_joint", "base_link", {0, 0.090, -0.334}, z, -1, 1, 35, 20, 0.01},
-      {"left_hip_roll_joint", "left_hip_yaw", {-0.055, 0, -0.083}, x, -1, 1, 35, 10, 0.01},
-      {"left_hip_pitch_joint", "left_hip_roll", {0.055, 0.0395, 0}, y, -1.5, 1.5, 35, 20, 0.01},
-      {"left_knee_pitch_joint", "left_hip_pitch", {0, -0.0395, -0.275}, y, 0, 2, 35, 10, 0.01},
-      {"left_ankle_pitch_joint", "left_knee_pitch", {0, 0, -0.275}, y, -1, 1, 35, 20, 0.01},
-      {"left_shoulder_pitch_joint", "base_link", {0, 0.159, 0}, y, -1.58, 1.58, 35, 20, 0.01},
-      {"left_shoulder_roll_joint", "left_shoulder_pitch", {0, 0.063, 0}, x, 0, M_PI, 9, 20, 0.01},
-      {"left_shoulder_yaw_joint", "left_shoulder_roll", {0, 0, -0.0986}, z, -1.58, 1.58, 9, 20, 0},
-      {"left_elbow_pitch_joint", "left_shoulder_yaw", {0, 0, -0.133}, y, -1.58, 0, 9, 10, 0.01},
-      {"right_hip_yaw_joint", "base_link", {0, -0.090, -0.334}, z, -1, 1, 35, 20, 0.01},
-      {"right_hip_roll_joint", "right_hip_yaw", {-0.055, 0, -0.083}, x, -1, 1, 35, 10, 0.01},
-      {"right_hip_pitch_joint", "right_hip_roll", {0.055, -0.0395, 0}, y, -1.5, 1.5, 35, 20, 0.01},
-      {"right_knee_pitch_joint", "right_hip_pitch", {0, 0.0395, -0.275}, y, 0, 2, 35, 10, 0.01},
-      {"right_ankle_pitch_joint", "right_knee_pitch", {0, 0, -0.275}, y, -1, 1, 35, 20, 0.01},
-      {"right_shoulder_pitch_joint", "base_link", {0, -0.159, 0}, y, -1.58, 1.58, 35, 20, 0.01},
-      {"right_shoulder_roll_joint", "right_shoulder_pitch", {0, -0.063, 0}, x, -3.14, 0, 9, 20,
-       0.01},
-      {"right_shoulder_yaw_joint", "right_shoulder_roll", {0, 0, -0.0986}, z, -1.58, 1.58, 9, 20,
-       0},
-      {"right_elbow_pitch_joint", "right_shoulder_yaw", {0, 0, -0.133}, y, -1.58, 0, 9, 20, 0.01},
+      {"left_hip_yaw", "base_link", {0, 0.090, -0.334}, z, -1, 1, 35, 20, 0.01},
+      {"left_hip_roll", "left_hip_yaw", {-0.055, 0, -0.083}, x, -1, 1, 35, 10, 0.01},
+      {"left_hip_pitch", "left_hip_roll", {0.055, 0.0395, 0}, y, -1.5, 1.5, 35, 20, 0.01},
+      {"left_knee_pitch", "left_hip_pitch", {0, -0.0395, -0.275}, y, 0, 2, 35, 10, 0.01},
+      {"left_ankle_pitch", "left_knee_pitch", {0, 0, -0.275}, y, -1, 1, 35, 20, 0.01},
+      {"left_shoulder_pitch", "base_link", {0, 0.159, 0}, y, -1.58, 1.58, 35, 20, 0.01},
+      {"left_shoulder_roll", "left_shoulder_pitch", {0, 0.063, 0}, x, 0, pi, 9, 20, 0.01},
+      {"left_shoulder_yaw", "left_shoulder_roll", {0, 0, -0.0986}, z, -1.58, 1.58, 9, 20, 0},
+      {"left_elbow_pitch", "left_shoulder_yaw", {0, 0, -0.133}, y, -1.58, 0, 9, 10, 0.01},
+      {"right_hip_yaw", "base_link", {0, -0.090, -0.334}, z, -1, 1, 35, 20, 0.01},
+      {"right_hip_roll", "right_hip_yaw", {-0.055, 0, -0.083}, x, -1, 1, 35, 10, 0.01},
+      {"right_hip_pitch", "right_hip_roll", {0.055, -0.0395, 0}, y, -1.5, 1.5, 35, 20, 0.01},
+      {"right_knee_pitch", "right_hip_pitch", {0, 0.0395, -0.275}, y, 0, 2, 35, 10, 0.01},
+      {"right_ankle_pitch", "right_knee_pitch", {0, 0, -0.275}, y, -1, 1, 35, 20, 0.01},
+      {"right_shoulder_pitch", "base_link", {0, -0.159, 0}, y, -1.58, 1.58, 35, 20, 0.01},
+      {"right_shoulder_roll", "right_shoulder_pitch", {0, -0.063, 0}, x, -3.14, 0, 9, 20, 0.01},
+      {"right_shoulder_yaw", "right_shoulder_roll", {0, 0, -0.0986}, z, -1.58, 1.58, 9, 20, 0},
+      {"right_elbow_pitch", "right_shoulder_yaw", {0, 0, -0.133}, y, -1.58, 0, 9, 20, 0.01},
   };
 }
 
@@ -92,11 +92,10 @@ TEST_CASE("urdf: Achilles coordinates follow the README table", "[urdf][achilles
   const std::vector<JointRow> rows = readme_joints();
   for (int k = 0; k < 18; ++k) {
     const JointRow& row = rows[k];
-    INFO("joint " << row.name);
+    INFO("link " << row.link);
     const int b = k + 2;
-    REQUIRE(model.joint_names[b] == row.name);
-    const std::string link = std::string(row.name).substr(0, std::string(row.name).size() - 6);
-    CHECK(model.body_names[b] == link);
+    REQUIRE(model.joint_names[b] == row.link + "_joint");
+    CHECK(model.body_names[b] == row.link);
     CHECK(model.joint_type[b] == cimpc::JointType::kRevolute);
     CHECK(model.body_names[model.parent[b]] == row.parent);
     // q index 7 + k, v index 6 + k (README section 4)
@@ -169,7 +168,8 @@ TEST_CASE("urdf: Achilles masses after merging the fixed links", "[urdf][achille
   // an unmerged body keeps its URDF inertia as written
   const cimpc::Inertia& knee = model.inertia[model.body_id("right_knee_pitch")];
   CHECK((knee.com - Vec3(0.001, -0.003, -0.131)).norm() == 0.0);
-  CHECK(knee.rotational == Eigen::Vector3d(0.00666, 0.006613, 0.000226).asDiagonal().toDenseMatrix());
+  CHECK(knee.rotational ==
+        Eigen::Vector3d(0.00666, 0.006613, 0.000226).asDiagonal().toDenseMatrix());
 }
 
 TEST_CASE("urdf: Achilles contact spheres", "[urdf][achilles]") {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -13,8 +14,8 @@
 namespace {
 
 using cimpc::Model;
-using cimpc::io::UrdfOptions;
 using cimpc::io::load_urdf_string;
+using cimpc::io::UrdfOptions;
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
 
@@ -58,8 +59,8 @@ void check_error(const std::string& xml, std::initializer_list<const char*> part
 const char* kLinkA = "<link name=\"a\"/>\n";
 const char* kLinkB = "<link name=\"b\"/>\n";
 
-std::string revolute(const std::string& name, const std::string& parent,
-                     const std::string& child, const std::string& extra = "") {
+std::string revolute(const std::string& name, const std::string& parent, const std::string& child,
+                     const std::string& extra = "") {
   return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent +
          "\"/><child link=\"" + child + "\"/>" + extra + "</joint>\n";
 }
@@ -160,7 +161,7 @@ TEST_CASE("urdf: chains of fixed joints compose; geometry moves to the body", "[
   CHECK(model.axis[b] == Vec3::UnitZ());  // normalized
 
   // X_bd = X_bc X_cd: rotation 90 deg about z, then 2 along c's y = -2 along b's x
-  const Mat3 Rz = rpy_matrix(0, 0, M_PI / 2);
+  const Mat3 Rz = rpy_matrix(0, 0, std::numbers::pi / 2);
   const cimpc::Frame& fd = model.frames[model.frame_id("d")];
   CHECK(fd.body == b);
   CHECK((fd.X_BF.p - Vec3(-1, 0, 0)).norm() < 1e-15);
@@ -251,7 +252,7 @@ TEST_CASE("urdf: load_urdf names an unreadable file", "[urdf][errors]") {
 
 TEST_CASE("urdf: malformed XML and document structure", "[urdf][errors]") {
   check_error("<robot>\n<link name=\"a\">\n</robot>\n", {"bad.urdf:", "XML syntax error"});
-  check_error("<model/>", {"no <robot>"});
+  check_error("<model/>", {"bad.urdf:1:", "no <robot>"});
   check_error(robot(""), {"no <link>"});
   check_error(robot("<link/>"), {"<link>", "missing name"});
   check_error(robot(std::string(kLinkA) + kLinkA), {"bad.urdf:3:", "link 'a'", "duplicate"});
@@ -271,21 +272,20 @@ TEST_CASE("urdf: malformed tree", "[urdf][errors]") {
               {"joint 'j'", "missing <parent"});
   check_error(robot(ab + revolute("j", "a", "zz")), {"joint 'j' <child>", "unknown link 'zz'"});
   // two parents
-  check_error(robot(ab + "<link name=\"c\"/>\n" + revolute("j1", "a", "b") +
-                    revolute("j2", "c", "b")),
-              {"bad.urdf:6:", "joint 'j2'", "link 'b' has two parents", "'j1'"});
+  check_error(
+      robot(ab + "<link name=\"c\"/>\n" + revolute("j1", "a", "b") + revolute("j2", "c", "b")),
+      {"bad.urdf:6:", "joint 'j2'", "link 'b' has two parents", "'j1'"});
   // several roots
   check_error(robot(ab + "<link name=\"c\"/>\n" + revolute("j", "a", "b")),
               {"several root links", "'a'", "'c'"});
   // a cycle beside a valid root
-  check_error(robot(ab + "<link name=\"c\"/>\n" + revolute("j1", "b", "c") +
-                    revolute("j2", "c", "b")),
-              {"cycle", "'b'", "'c'"});
+  check_error(
+      robot(ab + "<link name=\"c\"/>\n" + revolute("j1", "b", "c") + revolute("j2", "c", "b")),
+      {"cycle", "'b'", "'c'"});
   // every link in a cycle: no root at all
   check_error(robot(ab + revolute("j1", "a", "b") + revolute("j2", "b", "a")),
               {"cycle", "no root link"});
-  check_error(robot(std::string(kLinkA) + revolute("self", "a", "a")),
-              {"joint 'self'", "cycle"});
+  check_error(robot(std::string(kLinkA) + revolute("self", "a", "a")), {"joint 'self'", "cycle"});
 }
 
 TEST_CASE("urdf: malformed joints", "[urdf][errors]") {
@@ -315,11 +315,10 @@ TEST_CASE("urdf: malformed joints", "[urdf][errors]") {
 
 TEST_CASE("urdf: bad numbers", "[urdf][errors]") {
   const std::string ab = std::string(kLinkA) + kLinkB;
-  for (const char* xyz : {"1 2", "1 2 3 4", "a b c", "1 nan 0", "inf 0 0", "1.0x 0 0", "1,2,3",
-                          "", "1e999 0 0"}) {
+  for (const char* xyz :
+       {"1 2", "1 2 3 4", "a b c", "1 nan 0", "inf 0 0", "1.0x 0 0", "1,2,3", "", "1e999 0 0"}) {
     INFO("xyz = \"" << xyz << "\"");
-    check_error(robot(ab + revolute("j", "a", "b",
-                                    std::string("<origin xyz=\"") + xyz + "\"/>")),
+    check_error(robot(ab + revolute("j", "a", "b", std::string("<origin xyz=\"") + xyz + "\"/>")),
                 {"bad.urdf:4:", "joint 'j' <origin>", "attribute 'xyz'", "3 finite numbers"});
   }
   check_error(robot(ab + revolute("j", "a", "b", "<limit upper=\"pi\"/>")),
@@ -331,8 +330,8 @@ TEST_CASE("urdf: bad numbers", "[urdf][errors]") {
                     "</collision></link>"),
               {"link 'a' <collision> <sphere>", "'radius'"});
   // leading '+' and surrounding whitespace are valid numbers
-  const Model model = load_urdf_string(
-      robot(ab + revolute("j", "a", "b", "<origin xyz=\" +1  -2e-1\t3 \"/>")));
+  const Model model =
+      load_urdf_string(robot(ab + revolute("j", "a", "b", "<origin xyz=\" +1  -2e-1\t3 \"/>")));
   CHECK(model.X_PJ[2].p == Vec3(1, -0.2, 3));
 }
 

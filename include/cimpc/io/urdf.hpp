@@ -86,7 +86,7 @@ struct Joint {
   int line = 0;
   Kind kind = Kind::kFixed;
   int parent = -1, child = -1;  // link indices
-  Transform X_PJ;                // joint frame in the parent link frame
+  Transform X_PJ;               // joint frame in the parent link frame
   Vector3<double> axis = Vector3<double>::UnitX();
   JointLimitsTpl<double> limits;
 };
@@ -135,8 +135,7 @@ inline bool parse_numbers(const char* text, double* out, int count) {
 
 /// Read an attribute of `count` numbers; `fallback` (may be null) when absent, else an error.
 inline void read_numbers(const Reporter& rep, const tinyxml2::XMLElement* el, const char* attr,
-                         int count, double* out, const double* fallback,
-                         const std::string& where) {
+                         int count, double* out, const double* fallback, const std::string& where) {
   const char* text = el->Attribute(attr);
   if (text == nullptr) {
     if (fallback == nullptr)
@@ -266,9 +265,9 @@ inline Kind parse_kind(const Reporter& rep, const tinyxml2::XMLElement* el,
   const char* type = el->Attribute("type");
   if (type == nullptr) rep.fail(el->GetLineNum(), where, "missing attribute 'type'");
   static const std::map<std::string, Kind> kinds = {
-      {"revolute", Kind::kRevolute}, {"continuous", Kind::kContinuous},
+      {"revolute", Kind::kRevolute},   {"continuous", Kind::kContinuous},
       {"prismatic", Kind::kPrismatic}, {"fixed", Kind::kFixed},
-      {"floating", Kind::kFloating}, {"planar", Kind::kPlanar}};
+      {"floating", Kind::kFloating},   {"planar", Kind::kPlanar}};
   const auto it = kinds.find(type);
   if (it == kinds.end())
     rep.fail(el->GetLineNum(), where, std::string("unknown joint type '") + type + "'");
@@ -276,9 +275,8 @@ inline Kind parse_kind(const Reporter& rep, const tinyxml2::XMLElement* el,
 }
 
 /// <parent link> / <child link> of a joint, as a link index.
-inline int read_link_ref(const Reporter& rep, const tinyxml2::XMLElement* joint_el,
-                         const char* tag, const std::map<std::string, int>& link_index,
-                         const std::string& where) {
+inline int read_link_ref(const Reporter& rep, const tinyxml2::XMLElement* joint_el, const char* tag,
+                         const std::map<std::string, int>& link_index, const std::string& where) {
   const tinyxml2::XMLElement* el = joint_el->FirstChildElement(tag);
   const char* name = el != nullptr ? el->Attribute("link") : nullptr;
   if (name == nullptr)
@@ -338,7 +336,10 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
     rep.fail(doc.ErrorLineNum(), "", std::string("XML syntax error: ") + doc.ErrorStr());
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) rep.fail(0, "", "no <robot> element at the top level");
+  if (robot == nullptr) {
+    const tinyxml2::XMLElement* top = doc.RootElement();
+    rep.fail(top != nullptr ? top->GetLineNum() : 0, "", "no <robot> element at the top level");
+  }
 
   Document out;
   if (const char* name = robot->Attribute("name")) out.robot_name = name;
@@ -350,8 +351,7 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
     const char* name = el->Attribute("name");
     if (name == nullptr || *name == '\0') rep.fail(el->GetLineNum(), "<link>", "missing name");
     const std::string where = "link " + quoted(name);
-    if (link_index.count(name) != 0)
-      rep.fail(el->GetLineNum(), where, "duplicate link name");
+    if (link_index.count(name) != 0) rep.fail(el->GetLineNum(), where, "duplicate link name");
     Link link;
     link.name = name;
     link.line = el->GetLineNum();
@@ -369,8 +369,7 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
     const char* name = el->Attribute("name");
     if (name == nullptr || *name == '\0') rep.fail(el->GetLineNum(), "<joint>", "missing name");
     const std::string where = "joint " + quoted(name);
-    if (joint_index.count(name) != 0)
-      rep.fail(el->GetLineNum(), where, "duplicate joint name");
+    if (joint_index.count(name) != 0) rep.fail(el->GetLineNum(), where, "duplicate joint name");
     Joint joint;
     joint.name = name;
     joint.line = el->GetLineNum();
@@ -380,8 +379,8 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
     joint.X_PJ = read_origin(rep, el, where);
     if (const tinyxml2::XMLElement* axis = el->FirstChildElement("axis")) {
       joint.axis = read_vector3(rep, axis, "xyz", Vector3<double>::UnitX(), where + " <axis>");
-      const bool needs_axis = joint.kind == Kind::kRevolute ||
-                              joint.kind == Kind::kContinuous || joint.kind == Kind::kPrismatic;
+      const bool needs_axis = joint.kind == Kind::kRevolute || joint.kind == Kind::kContinuous ||
+                              joint.kind == Kind::kPrismatic;
       if (needs_axis && !(joint.axis.norm() > 1e-12))
         rep.fail(axis->GetLineNum(), where + " <axis>", "zero axis");
     }
@@ -535,8 +534,8 @@ class Builder {
               joint.kind == Kind::kPrismatic ? JointType::kPrismatic : JointType::kRevolute;
           int b = 0;
           guard(joint.line, where, [&] {
-            b = model_.add_body(body, type, X_BJ, joint.axis, joint.name, child.name,
-                                child.inertia, joint.limits);
+            b = model_.add_body(body, type, X_BJ, joint.axis, joint.name, child.name, child.inertia,
+                                joint.limits);
           });
           add_collisions(child, b, Transform());
           visit(joint.child, b, Transform());
