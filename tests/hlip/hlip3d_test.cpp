@@ -222,8 +222,8 @@ TEST_CASE("hlip3d: the ROM tracks commanded velocities", "[hlip3d]") {
       INFO(cs.name << (lagged ? " (lagged clock)" : " (current-time clock)"));
       HlipCommand command{cs.vx, cs.vy, cs.wz, cs.z0};
       const RomRun run = simulate_rom(command, 12.0, 4.0, lagged);
-      CHECK(run.mean_velocity_heading.x() == Approx(cs.vx).margin(0.02));
-      CHECK(run.mean_velocity_heading.y() == Approx(cs.vy).margin(0.02));
+      CHECK(run.mean_velocity_heading.x() == Approx(cs.vx).margin(2e-3));
+      CHECK(run.mean_velocity_heading.y() == Approx(cs.vy).margin(2e-3));
       CHECK(run.clipped_steps == 0);
       CHECK(run.max_speed < 1.5);
     }
@@ -247,8 +247,8 @@ TEST_CASE("hlip3d: a push is rejected in a few steps", "[hlip3d]") {
   HlipCommand command;
   command.vx = 0.3;
   const RomRun run = simulate_rom(command, 8.0, 3.0, true, Eigen::Vector2d(0.6, -0.3));
-  CHECK(run.mean_velocity_heading.x() == Approx(0.3).margin(0.02));
-  CHECK(run.mean_velocity_heading.y() == Approx(0.0).margin(0.02));
+  CHECK(run.mean_velocity_heading.x() == Approx(0.3).margin(2e-3));
+  CHECK(run.mean_velocity_heading.y() == Approx(0.0).margin(2e-3));
 }
 
 TEST_CASE("hlip3d: plan_horizon input checks", "[hlip3d]") {
