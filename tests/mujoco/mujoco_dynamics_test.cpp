@@ -13,194 +13,32 @@ TEST_CASE("mujoco: cimpc against MuJoCo", "[mujoco]") {
 
 #else
 
-// cimpc/io/urdf.hpp first: its unqualified quoted() calls become ambiguous with std::quoted
-// (found by ADL) once <filesystem> or <iomanip> is seen before it.
-#include "cimpc/cimpc.hpp"
-#include "cimpc/io/mujoco_layout.hpp"
-#include "cimpc/io/urdf.hpp"
-#include "test_utils/models.hpp"
+#include "mujoco/mujoco_achilles.hpp"  // first: see the note there on std::quoted
 
 #include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <memory>
 #include <random>
-#include <sstream>
 #include <string>
-#include <vector>
 
-#include <mujoco/mujoco.h>
-#include <unistd.h>
-
+#include "cimpc/io/mujoco_layout.hpp"
+#include "test_utils/models.hpp"
 
 namespace {
 
 using cimpc::Model;
+using cimpc::test::MujocoModel;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 constexpr double kTolerance = 1e-9;
 constexpr int kStates = 120;
 
-/// The URDF text with a <mujoco> compiler block and a floating joint from an extra massless
-/// root link to the original root (MuJoCo's URDF import otherwise welds the root to the world).
-std::string wrap_urdf_for_mujoco(const std::string& urdf, const std::string& root_link) {
-  const auto robot = urdf.find("<robot");
-  REQUIRE(robot != std::string::npos);
-  const auto open_end = urdf.find('>', robot);
-  REQUIRE(open_end != std::string::npos);
-  std::string out = urdf;
-  out.insert(open_end + 1,
-             "\n<mujoco><compiler angle=\"radian\" fusestatic=\"true\" discardvisual=\"true\""
-             " balanceinertia=\"false\" inertiafromgeom=\"false\" boundmass=\"0\""
-             " boundinertia=\"0\"/></mujoco>\n"
-             "<link name=\"cimpc_mujoco_root\"/>\n"
-             "<joint name=\"root_joint\" type=\"floating\"><parent link=\"cimpc_mujoco_root\"/>"
-             "<child link=\"" + root_link + "\"/></joint>\n");
-  return out;
-}
-
-struct MjModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct MjDataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-
-/// MuJoCo's copy of the model plus the index maps from cimpc's numbering to MuJoCo's.
-struct MujocoAchilles {
-  std::unique_ptr<mjModel, MjModelDeleter> m;
-  std::unique_ptr<mjData, MjDataDeleter> d;
-  std::vector<int> q_index;     // cimpc-ordered MuJoCo-layout q entry i -> MuJoCo qpos index
-  std::vector<int> v_index;     // same for velocities
-  std::vector<int> body_index;  // cimpc body -> MuJoCo body
-  std::vector<int> sphere_geom; // cimpc contact sphere -> MuJoCo geom
-
-  VectorXd scatter_q(const VectorXd& x) const {
-    VectorXd out(x.size());
-    for (int i = 0; i < x.size(); ++i) out[q_index[i]] = x[i];
-    return out;
-  }
-  VectorXd scatter_v(const VectorXd& x) const {
-    VectorXd out(x.size());
-    for (int i = 0; i < x.size(); ++i) out[v_index[i]] = x[i];
-    return out;
-  }
-  VectorXd gather_v(const mjtNum* x, int nv) const {
-    VectorXd out(nv);
-    for (int i = 0; i < nv; ++i) out[i] = x[v_index[i]];
-    return out;
-  }
-  MatrixXd gather_vv(const MatrixXd& A) const {
-    MatrixXd out(A.rows(), A.cols());
-    for (int r = 0; r < A.rows(); ++r)
-      for (int c = 0; c < A.cols(); ++c) out(r, c) = A(v_index[r], v_index[c]);
-    return out;
-  }
-  MatrixXd gather_cols(const MatrixXd& A) const {
-    MatrixXd out(A.rows(), A.cols());
-    for (int c = 0; c < A.cols(); ++c) out.col(c) = A.col(v_index[c]);
-    return out;
-  }
-  void set_state(const VectorXd& q_mj, const VectorXd& v_mj) const {
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] = q_mj[i];
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = v_mj[i];
-  }
-};
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE(in.good());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-MujocoAchilles load_mujoco_achilles(const Model& model) {
-  const std::string root_link = model.body_names[1];
-  const std::string text = wrap_urdf_for_mujoco(read_file(cimpc::test::achilles_urdf_path()), root_link);
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("cimpc_mujoco_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / "achilles_floating.urdf").string();
-  {
-    std::ofstream out(path);
-    out << text;
-  }
-  char error[1000] = "";
-  mjModel* raw = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  std::filesystem::remove_all(dir);
-  INFO("MuJoCo error: " << error);
-  REQUIRE(raw != nullptr);
-
-  MujocoAchilles mj;
-  mj.m.reset(raw);
-  mjModel* m = raw;
-  // rigid-body dynamics only: no damping, armature, friction loss, springs, limits, contacts
-  for (int i = 0; i < m->nv; ++i) {
-    m->dof_damping[i] = 0;
-    m->dof_armature[i] = 0;
-    m->dof_frictionloss[i] = 0;
-  }
-  for (int j = 0; j < m->njnt; ++j) m->jnt_stiffness[j] = 0;
-  m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_LIMIT | mjDSBL_FRICTIONLOSS | mjDSBL_EQUALITY;
-  mj.d.reset(mj_makeData(m));
-
-  REQUIRE(m->nq == model.nq);
-  REQUIRE(m->nv == model.nv);
-  REQUIRE(m->nu == 0);
-  for (int k = 0; k < 3; ++k) REQUIRE(m->opt.gravity[k] == model.gravity[k]);
-
-  // joints by name, types and addresses
-  mj.q_index.assign(model.nq, -1);
-  mj.v_index.assign(model.nv, -1);
-  mj.body_index.assign(model.nbodies, -1);
-  mj.body_index[0] = 0;
-  REQUIRE(m->njnt == model.nbodies - 1);
-  for (int b = 1; b < model.nbodies; ++b) {
-    const std::string& name = model.joint_names[b];
-    INFO("joint " << name);
-    const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
-    REQUIRE(j >= 0);
-    const int expected_type = model.joint_type[b] == cimpc::JointType::kFree        ? mjJNT_FREE
-                              : model.joint_type[b] == cimpc::JointType::kRevolute  ? mjJNT_HINGE
-                                                                                     : mjJNT_SLIDE;
-    REQUIRE(m->jnt_type[j] == expected_type);
-    for (int k = 0; k < model.nq_joint[b]; ++k) mj.q_index[model.idx_q[b] + k] = m->jnt_qposadr[j] + k;
-    for (int k = 0; k < model.nv_joint[b]; ++k) mj.v_index[model.idx_v[b] + k] = m->jnt_dofadr[j] + k;
-    mj.body_index[b] = m->jnt_bodyid[j];
-    CHECK(std::string(mj_id2name(m, mjOBJ_BODY, mj.body_index[b])) == model.body_names[b]);
-    if (model.joint_type[b] != cimpc::JointType::kFree) {
-      // same axis in the body frame
-      const Eigen::Vector3d axis_mj(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2]);
-      CHECK((axis_mj - model.axis[b]).norm() < 1e-12);
-    }
-  }
-  // bodies with a joint are exactly the ones MuJoCo kept (fusestatic merged the fixed links)
-  REQUIRE(m->nbody == model.nbodies);
-
-  // the contact spheres: a MuJoCo sphere geom on the same body, at the same place, same radius
-  for (const auto& sphere : model.contact_spheres) {
-    INFO("sphere " << sphere.name);
-    int found = -1;
-    for (int g = 0; g < m->ngeom; ++g) {
-      if (m->geom_type[g] != mjGEOM_SPHERE || m->geom_bodyid[g] != mj.body_index[sphere.body]) continue;
-      const Eigen::Vector3d p(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
-      if ((p - sphere.p_BC).norm() < 1e-9 && std::abs(m->geom_size[3 * g] - sphere.radius) < 1e-12) {
-        CHECK(found < 0);  // unique
-        found = g;
-      }
-    }
-    REQUIRE(found >= 0);
-    mj.sphere_geom.push_back(found);
-  }
-  return mj;
-}
-
 const Model& achilles() {
   static const Model model = cimpc::io::load_urdf(cimpc::test::achilles_urdf_path());
   return model;
+}
+
+MujocoModel load_mujoco_achilles(const Model& model) {
+  return cimpc::test::load_mujoco_model(model, cimpc::test::achilles_urdf_path());
 }
 
 double rel(const MatrixXd& A, const MatrixXd& B) { return cimpc::test::relative_error(A, B); }
@@ -209,8 +47,25 @@ double rel(const MatrixXd& A, const MatrixXd& B) { return cimpc::test::relative_
 
 TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[mujoco]") {
   const Model& model = achilles();
-  const MujocoAchilles mj = load_mujoco_achilles(model);
+  const MujocoModel mj = load_mujoco_achilles(model);
+  const mjModel* m = mj.m.get();
   REQUIRE(model.contact_spheres.size() == 6);
+  for (int b = 1; b < model.nbodies; ++b) {
+    INFO("joint " << model.joint_names[b]);
+    CHECK(std::string(mj_id2name(m, mjOBJ_BODY, mj.body_index[b])) == model.body_names[b]);
+    if (model.joint_type[b] == cimpc::JointType::kFree) continue;
+    // same axis in the body frame, and the joint sits at the body origin
+    const int j = mj_name2id(m, mjOBJ_JOINT, model.joint_names[b].c_str());
+    const Eigen::Vector3d axis_mj(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2]);
+    CHECK((axis_mj - model.axis[b]).norm() < 1e-12);
+    CHECK(Eigen::Vector3d(m->jnt_pos[3 * j], m->jnt_pos[3 * j + 1], m->jnt_pos[3 * j + 2]).norm() == 0.0);
+  }
+  // damping etc. are zero in the copy compared against
+  for (int i = 0; i < m->nv; ++i) {
+    CHECK(m->dof_damping[i] == 0.0);
+    CHECK(m->dof_armature[i] == 0.0);
+    CHECK(m->dof_frictionloss[i] == 0.0);
+  }
   REQUIRE(mj.sphere_geom.size() == 6);
   double total = 0;
   for (int b = 1; b < model.nbodies; ++b) {
@@ -224,7 +79,7 @@ TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[muj
 
 TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states", "[mujoco]") {
   const Model& model = achilles();
-  const MujocoAchilles mj = load_mujoco_achilles(model);
+  const MujocoModel mj = load_mujoco_achilles(model);
   mjModel* m = mj.m.get();
   mjData* d = mj.d.get();
   cimpc::Data data(model);
@@ -280,21 +135,21 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
 
     // bias forces C v + g (mj_fwdVelocity fills qfrc_bias by RNE with zero acceleration)
     mj_fwdVelocity(m, d);
-    const VectorXd bias_mj = cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_bias, model.nv));
+    const VectorXd bias_mj = cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_bias));
     err_bias = std::max(err_bias, rel(cimpc::nonlinear_effects(model, data, s.q, v), bias_mj));
 
     // inverse dynamics with gravity and Coriolis: qacc in, qfrc_inverse out
     for (int i = 0; i < m->nv; ++i) d->qacc[i] = a_mj[i];
     mj_inverse(m, d);
     const VectorXd tau_from_mj =
-        cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse, model.nv));
+        cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse));
     err_rnea = std::max(err_rnea, rel(cimpc::rnea(model, data, s.q, v, s.a), tau_from_mj));
 
     // forward dynamics: qfrc_applied in, qacc out
     for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = tau_mj[i];
     mj_forward(m, d);
     const VectorXd a_from_mj =
-        cimpc::io::a_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qacc, model.nv));
+        cimpc::io::a_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qacc));
     err_aba = std::max(err_aba, rel(cimpc::aba(model, data, s.q, v, tau), a_from_mj));
     for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0;
 
@@ -303,7 +158,7 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
     for (int i = 0; i < m->nv; ++i) d->qacc[i] = 0;
     mj_inverse(m, d);
     const VectorXd g_from_mj =
-        cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse, model.nv));
+        cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse));
     err_gravity = std::max(err_gravity, rel(cimpc::generalized_gravity(model, data, s.q), g_from_mj));
   }
   WARN("max relative error over " << kStates << " states: M " << err_M << ", RNEA " << err_rnea
@@ -323,7 +178,7 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
 TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco]") {
   // feeding cimpc's v to MuJoCo without the converter must give a large RNEA mismatch
   const Model& model = achilles();
-  const MujocoAchilles mj = load_mujoco_achilles(model);
+  const MujocoModel mj = load_mujoco_achilles(model);
   mjModel* m = mj.m.get();
   mjData* d = mj.d.get();
   cimpc::Data data(model);
@@ -334,7 +189,7 @@ TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco
   const VectorXd a_mj = mj.scatter_v(s.a);
   for (int i = 0; i < m->nv; ++i) d->qacc[i] = a_mj[i];
   mj_inverse(m, d);
-  const VectorXd tau_raw = mj.gather_v(d->qfrc_inverse, model.nv);
+  const VectorXd tau_raw = mj.gather_v(d->qfrc_inverse);
   CHECK(rel(cimpc::rnea(model, data, s.q, s.v, s.a), tau_raw) > 1e-3);
 }
 
