@@ -265,3 +265,32 @@ TEST_CASE("hlip3d: plan_horizon input checks", "[hlip3d]") {
   CHECK_THROWS_AS(plan_horizon(clock, Vec3::Zero(), Vec3::Zero(), HlipCommand{}, 20, 0.05, dsp),
                   cimpc::ConfigError);
 }
+
+TEST_CASE("hlip3d: float and double plans agree", "[hlip3d]") {
+  GaitClock clock;
+  clock.step = 2;
+  clock.stance = Foot::kRight;
+  clock.p_stance_W << 0.3, -0.12, 0.0;
+  clock.p_swing_start_W << 0.1, 0.14, 0.05;
+  clock.yaw_stance = 0.2;
+  clock.phase = 0.12;
+  GaitClockTpl<float> clock_f;
+  clock_f.step = clock.step;
+  clock_f.stance = clock.stance;
+  clock_f.p_stance_W = clock.p_stance_W.cast<float>();
+  clock_f.p_swing_start_W = clock.p_swing_start_W.cast<float>();
+  clock_f.yaw_stance = 0.2f;
+  clock_f.phase = 0.12f;
+  const Vec3 p_com(0.32, 0.0, 0.62), v_com(0.35, 0.1, 0.0);
+  const HybridSolution plan =
+      plan_horizon(clock, p_com, v_com, HlipCommand{0.4, 0.0, 0.0, 0.6}, 20, 0.05, Hlip3dParameters{});
+  const HybridSolutionTpl<float> plan_f =
+      plan_horizon(clock_f, cimpc::Vector3<float>(p_com.cast<float>()),
+                   cimpc::Vector3<float>(v_com.cast<float>()), HlipCommandTpl<float>{0.4f, 0.f, 0.f, 0.6f},
+                   20, 0.05f, Hlip3dParametersTpl<float>{});
+  REQUIRE(plan_f.steps.size() == plan.steps.size());
+  for (std::size_t k = 0; k < plan.knots.size(); ++k) {
+    CHECK((plan_f.knots[k].p_com_W.cast<double>() - plan.knots[k].p_com_W).norm() < 1e-4);
+    CHECK((plan_f.knots[k].p_swing_W.cast<double>() - plan.knots[k].p_swing_W).norm() < 1e-4);
+  }
+}

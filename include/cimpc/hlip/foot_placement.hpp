@@ -53,6 +53,7 @@ struct ClippedTpl {
   Scalar requested = Scalar(0);  ///< value before clipping
   bool clipped = false;          ///< true if |requested| exceeded the bound
 };
+using Clipped = ClippedTpl<double>;
 
 /// Clips x to [-bound, bound] and reports it.
 template <typename Scalar>

@@ -69,6 +69,7 @@ VectorX<Scalar> standing_configuration() {
 /// (left, right) leg angles.
 template <typename Scalar>
 using LegAnglesPairTpl = std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>;
+using LegAnglesPair = LegAnglesPairTpl<double>;
 
 /// Foot-frame poses (ankle axis) of both legs in W from q, by the closed-form leg kinematics:
 /// p_WF = p_WB + R_WB (H_s + d), yaw from R_WB R_TF. Feeds the gait clock (§4.1).
@@ -216,6 +217,7 @@ struct BaseReferenceKnotTpl {
   Vector3<Scalar> p_W = Vector3<Scalar>::Zero();  ///< [m] base origin
   Vector3<Scalar> v_W = Vector3<Scalar>::Zero();  ///< [m/s] base linear velocity, z = 0
 };
+using BaseReferenceKnot = BaseReferenceKnotTpl<double>;
 
 /// Base reference at t_i (§7). The height is z0 + 0.28 (as coded) or z0 + 0.28 + ankle height.
 /// @param x0, y0 measured base position [m]; yaw_stance psi_st (gamepad mode)
@@ -319,6 +321,7 @@ struct HlipReferenceTpl {
   int ik_failures = 0;  ///< knots x legs where the IK failed (reused the previous angles)
   int ik_clamped = 0;   ///< knots x legs where the IK clamped
 };
+using HlipReference = HlipReferenceTpl<double>;
 
 /// HLIP reference x_H (§6.1-§6.3, §7): targets from the plan, leg IK per knot, IK torso pose,
 /// forward-difference velocities, then the base pose and linear velocity overwritten by §7.
