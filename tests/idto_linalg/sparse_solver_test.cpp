@@ -36,6 +36,12 @@ TEST_CASE("sparse_solver: CHOLMOD matches dense LDLT on random SPD matrices", "[
       REQUIRE(solver.compute(H) == Eigen::Success);
       const Eigen::VectorXd b = cimpc::test::random_vector(rng, n * bs);
       CHECK(relative_error(solver.solve(b), dense.ldlt().solve(b)) < 1e-9);
+      for (const auto mode : {SparseSolver::Mode::kSimplicial, SparseSolver::Mode::kSupernodal}) {
+        SparseSolver forced(mode);
+        REQUIRE(forced.compute(H) == Eigen::Success);
+        CHECK(forced.is_supernodal() == (mode == SparseSolver::Mode::kSupernodal));
+        CHECK(relative_error(forced.solve(b), dense.ldlt().solve(b)) < 1e-9);
+      }
       // the in-place assembly writes the values in to_sparse's pattern order
       CHECK(Eigen::MatrixXd(solver.assembled()) ==
             Eigen::MatrixXd(H.to_sparse(PentaDiagonalMatrix::SparseStorage::kLower)));

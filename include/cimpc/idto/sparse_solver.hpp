@@ -97,7 +97,15 @@ inline cholmod_dense view_dense(Eigen::Ref<Eigen::MatrixXd> X) {
 /// workspaces are reused while the number of right-hand sides stays the same.
 class SparseSolver {
  public:
-  SparseSolver() = default;
+  /// CHOLMOD's choice between a simplicial (column by column) and a supernodal (dense BLAS
+  /// blocks) factorization; kAuto lets CHOLMOD decide from the flop count.
+  enum class Mode { kAuto, kSimplicial, kSupernodal };
+
+  explicit SparseSolver(Mode mode = Mode::kAuto) {
+    common_.get()->supernodal = mode == Mode::kSimplicial   ? CHOLMOD_SIMPLICIAL
+                                : mode == Mode::kSupernodal ? CHOLMOD_SUPERNODAL
+                                                            : CHOLMOD_AUTO;
+  }
   ~SparseSolver() { release(); }
   SparseSolver(const SparseSolver&) = delete;
   SparseSolver& operator=(const SparseSolver&) = delete;
