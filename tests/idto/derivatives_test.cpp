@@ -1,0 +1,155 @@
+// Partials, gradient and Gauss-Newton Hessian of the IDTO cost (idto-method.md §3-§4) against
+// closed forms and central finite differences in the tangent space.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "cimpc/idto/trajectory_optimizer.hpp"
+#include "cimpc/io/urdf.hpp"
+#include "idto/problems.hpp"
+
+using namespace cimpc;
+using Trajectory = std::vector<Eigen::VectorXd>;
+
+namespace {
+
+double max_abs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+
+// Central differences of the cost in the tangent space of knots 1..N.
+Eigen::VectorXd numerical_gradient(idto::TrajectoryOptimizer& opt, const Model& model,
+                                   const Trajectory& q, double h) {
+  const int nv = model.nv, N = opt.num_steps();
+  Eigen::VectorXd g = Eigen::VectorXd::Zero((N + 1) * nv);
+  for (int t = 1; t <= N; ++t) {
+    for (int i = 0; i < nv; ++i) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(nv);
+      dq[i] = h;
+      const double lp = opt.calc_cost(test::perturbed(model, q, t, dq));
+      const double lm = opt.calc_cost(test::perturbed(model, q, t, -dq));
+      g[t * nv + i] = (lp - lm) / (2 * h);
+    }
+  }
+  return g;
+}
+
+// Central-difference Jacobian of the residuals, columns for knots 1..N (block 0 left zero).
+Eigen::MatrixXd numerical_residual_jacobian(idto::TrajectoryOptimizer& opt, const Model& model,
+                                            const Trajectory& q, double h) {
+  const int nv = model.nv, N = opt.num_steps();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(opt.num_residuals(), (N + 1) * nv);
+  Eigen::VectorXd rp, rm;
+  for (int t = 1; t <= N; ++t) {
+    for (int i = 0; i < nv; ++i) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(nv);
+      dq[i] = h;
+      opt.calc_residuals(test::perturbed(model, q, t, dq), rp);
+      opt.calc_residuals(test::perturbed(model, q, t, -dq), rm);
+      J.col(t * nv + i) = (rp - rm) / (2 * h);
+    }
+  }
+  return J;
+}
+
+void check_derivatives(const Model& model, int N, unsigned seed) {
+  std::mt19937 rng(seed);
+  const test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+  idto::TrajectoryOptimizer opt(model, rp.problem);
+  Eigen::VectorXd g;
+  idto::PentaDiagonalMatrix H(N + 1, model.nv);
+  opt.calc_gradient_and_hessian(rp.q, g, H);
+
+  // gradient vs central differences of L
+  const Eigen::VectorXd g_fd = numerical_gradient(opt, model, rp.q, 1e-6);
+  const double g_scale = std::max(1.0, max_abs(g));
+  CHECK(max_abs(g - g_fd) / g_scale < 1e-6);
+  CHECK(max_abs(g.head(model.nv)) == 0.0);
+
+  // Gauss-Newton Hessian vs J^T J of the finite-difference residual Jacobian (§3.2)
+  const Eigen::MatrixXd Jr = numerical_residual_jacobian(opt, model, rp.q, 1e-6);
+  Eigen::MatrixXd H_fd = Jr.transpose() * Jr;
+  H_fd.topLeftCorner(model.nv, model.nv).setIdentity();
+  const Eigen::MatrixXd H_dense = H.to_dense();
+  CHECK(max_abs(H_dense - H_fd) / std::max(1.0, max_abs(H_fd)) < 1e-6);
+  // and the gradient is J^T r
+  Eigen::VectorXd r;
+  opt.calc_residuals(rp.q, r);
+  CHECK(max_abs(g - Jr.transpose() * r) / g_scale < 1e-6);
+}
+
+}  // namespace
+
+TEST_CASE("pendulum partials match the closed forms of §4.9", "[idto][derivatives]") {
+  Model model = build_pendulum<double>(1.0, 0.5);
+  model.damping[0] = 0.1;
+  const int N = 6;
+  const double dt = 0.05;
+  idto::ProblemDefinition p = test::pendulum_swing_up(N, dt);
+  idto::TrajectoryOptimizer opt(model, p);
+  Trajectory q(N + 1, Eigen::VectorXd::Zero(1));
+  for (int t = 1; t <= N; ++t) q[t][0] = 0.3 * t + 0.1 * t * t;
+  Trajectory tau;
+  std::vector<Eigen::MatrixXd> Tp, T0, Tm;
+  opt.calc_tau_partials(q, tau, Tp, T0, Tm);
+  // the pivot axis is y: the gravity torque is m g l sin(q) up to the sign of the axis
+  Data data(model);
+  const double ml2 = model.inertia[1].mass * 0.25 + 1e-3;  // bob plus its small inertia
+  const double b = 0.1;
+  for (int t = 0; t < N; ++t) {
+    const double qn = q[t + 1][0];
+    // gravity stiffness d tau_g / dq from the model itself
+    const double h = 1e-6;
+    Eigen::VectorXd qp(1), qm(1), z = Eigen::VectorXd::Zero(1);
+    qp[0] = qn + h;
+    qm[0] = qn - h;
+    const double dg = (generalized_gravity(model, data, qp)[0] -
+                       generalized_gravity(model, data, qm)[0]) / (2 * h);
+    CHECK(Tp[t](0, 0) == Approx(ml2 / (dt * dt) + b / dt + dg).epsilon(1e-8));
+    if (t >= 1) CHECK(T0[t](0, 0) == Approx(-2 * ml2 / (dt * dt) - b / dt).epsilon(1e-10));
+    if (t >= 2) CHECK(Tm[t](0, 0) == Approx(ml2 / (dt * dt)).epsilon(1e-10));
+  }
+  CHECK(T0[0](0, 0) == 0.0);
+  CHECK(Tm[1](0, 0) == 0.0);
+}
+
+TEST_CASE("analytic partials of tau agree with central differences", "[idto][derivatives]") {
+  std::vector<Model> models = {build_double_pendulum<double>(), build_free_box<double>(),
+                               build_random_tree<double>(9, true, 5),
+                               io::load_urdf(test::achilles_urdf_path())};
+  models[0].damping.setConstant(0.2);
+  unsigned seed = 3;
+  for (const Model& model : models) {
+    INFO("model " << model.name);
+    std::mt19937 rng(seed++);
+    const int N = 4;
+    const test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+    idto::SolverParameters fd;
+    fd.derivatives = idto::DerivativeMethod::kCentralDifferences;
+    idto::TrajectoryOptimizer analytic(model, rp.problem);
+    idto::TrajectoryOptimizer numeric(model, rp.problem, fd);
+    Trajectory tau_a, tau_n;
+    std::vector<Eigen::MatrixXd> Tp_a, T0_a, Tm_a, Tp_n, T0_n, Tm_n;
+    analytic.calc_tau_partials(rp.q, tau_a, Tp_a, T0_a, Tm_a);
+    numeric.calc_tau_partials(rp.q, tau_n, Tp_n, T0_n, Tm_n);
+    for (int t = 0; t < N; ++t) {
+      INFO("t = " << t);
+      const double scale = std::max(1.0, max_abs(Tp_a[t]));
+      CHECK(max_abs(Tp_a[t] - Tp_n[t]) / scale < 1e-5);
+      CHECK(max_abs(T0_a[t] - T0_n[t]) / scale < 1e-5);
+      CHECK(max_abs(Tm_a[t] - Tm_n[t]) / scale < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("gradient and Gauss-Newton Hessian agree with finite differences", "[idto][derivatives]") {
+  SECTION("pendulum") {
+    Model model = build_pendulum<double>(1.0, 0.5);
+    model.damping[0] = 0.1;
+    check_derivatives(model, 5, 1);
+  }
+  SECTION("double pendulum") { check_derivatives(build_double_pendulum<double>(), 4, 2); }
+  SECTION("free box (quaternion path)") { check_derivatives(build_free_box<double>(), 4, 3); }
+  SECTION("random floating tree") { check_derivatives(build_random_tree<double>(6, true, 8), 3, 4); }
+  SECTION("Achilles") { check_derivatives(io::load_urdf(test::achilles_urdf_path()), 3, 5); }
+}

@@ -1,0 +1,231 @@
+// Trust-region solves (idto-method.md §5): pendulum swing-up, a free-floating box (quaternion
+// path), the ratio test and radius updates, warm start and MPC shift, no allocation.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "cimpc/idto/trajectory_optimizer.hpp"
+#include "idto/problems.hpp"
+
+using namespace cimpc;
+using Trajectory = std::vector<Eigen::VectorXd>;
+
+namespace {
+
+Model damped_pendulum(double mass = 1.0) {
+  Model model = build_pendulum<double>(mass, 0.5);
+  model.damping[0] = 0.1;
+  return model;
+}
+
+// Free box: move 0.5 m in x and turn 90 degrees about z in 1 s, no gravity penalty on thrusters.
+idto::ProblemDefinition box_problem(const Model& model, int N, double dt) {
+  idto::ProblemDefinition p;
+  p.num_steps = N;
+  p.time_step = dt;
+  p.q_init = neutral(model);
+  p.v_init = Eigen::VectorXd::Zero(6);
+  Eigen::VectorXd q_goal = p.q_init;
+  q_goal.head<4>() << std::cos(M_PI / 4), 0, 0, std::sin(M_PI / 4);
+  q_goal.segment<3>(4) << 0.5, 0, 0;
+  p.Qq = Eigen::VectorXd::Constant(6, 0.1);
+  p.Qv = Eigen::VectorXd::Constant(6, 0.1);
+  p.R = Eigen::VectorXd::Constant(6, 0.01);
+  p.Qf_q = Eigen::VectorXd::Constant(6, 100.0);
+  p.Qf_v = Eigen::VectorXd::Constant(6, 1.0);
+  idto::set_linear_nominal(model, p, p.q_init, q_goal);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("pendulum swing-up reaches the upright goal (§10.2 settings)", "[idto][solve]") {
+  // §10.2 weights, N, dt and guess. The bob is 0.25 kg: with 1 kg and R = 5 staying near
+  // horizontal (L = 57.9) is cheaper than any swing-up (L ~ 60.8), see docs/idto.md.
+  const double mass = 0.25;
+  const Model model = damped_pendulum(mass);
+  const idto::ProblemDefinition p = test::pendulum_swing_up();
+  idto::SolverParameters params;
+  params.max_iterations = 50;
+  params.equality_constraints = false;
+  idto::TrajectoryOptimizer opt(model, p, params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  const idto::ExitStatus status = opt.solve(solution, stats);
+  CHECK(status == idto::ExitStatus::kMaxIterations);
+  REQUIRE(stats.num_iterations == 50);
+  // within 0.1 rad of upright (the terminal weight trades ~0.05 rad against torque)
+  CHECK(std::abs(solution.q.back()[0] - 3.1415) < 0.1);
+  CHECK(std::abs(solution.v.back()[0]) < 1.0);
+  CHECK(stats.final_cost < 0.5 * stats.initial_cost);
+  // every accepted step decreased the cost, rejected ones left it unchanged
+  for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
+    const auto& it = stats.iterations[k];
+    const auto& next = stats.iterations[k + 1];
+    INFO("iteration " << k);
+    if (it.accepted) {
+      CHECK(next.cost < it.cost);
+      CHECK(it.trust_ratio > 0.0);
+    } else {
+      CHECK(next.cost == it.cost);
+    }
+    CHECK(std::isfinite(it.cost));
+  }
+  // tau_t = m l^2 a_t + m g l sin(q_{t+1}) + b v_{t+1} holds along the solution (§1.4)
+  const double ml2 = mass * 0.25 + 1e-3;
+  Data data(model);
+  for (int t = 0; t < p.num_steps; ++t) {
+    const double a = (solution.v[t + 1][0] - solution.v[t][0]) / p.time_step;
+    const double g = generalized_gravity(model, data, solution.q[t + 1])[0];
+    CHECK(solution.tau[t][0] == Approx(ml2 * a + g + 0.1 * solution.v[t + 1][0]).margin(1e-9));
+  }
+}
+
+TEST_CASE("trust-region ratio and radius updates follow §5.3-§5.4", "[idto][solve]") {
+  const Model model = damped_pendulum();
+  idto::SolverParameters params;
+  params.max_iterations = 30;
+  params.trust_region_initial = 1e-3;  // small: the first steps hit the boundary
+  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(20), params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
+    const auto& it = stats.iterations[k];
+    const double next_radius = stats.iterations[k + 1].trust_region_radius;
+    INFO("iteration " << k << " rho " << it.trust_ratio);
+    if (it.trust_ratio < 0.25) {
+      CHECK(next_radius == Approx(it.trust_region_radius / 4));
+    } else if (it.trust_ratio > 0.75 && next_radius != it.trust_region_radius) {
+      CHECK(next_radius == Approx(std::min(2 * it.trust_region_radius, 1e5)));
+    } else {
+      CHECK(next_radius == it.trust_region_radius);
+    }
+    CHECK(it.accepted == (it.trust_ratio > 0));
+  }
+  // the radius grew from the small start at least once
+  bool grew = false;
+  for (const auto& it : stats.iterations) grew = grew || it.trust_region_radius > 1e-3;
+  CHECK(grew);
+}
+
+TEST_CASE("a linear system with quadratic cost has trust ratio 1", "[idto][solve]") {
+  // no gravity, no damping: tau is linear in q, so the Gauss-Newton model is exact
+  Model model = build_pendulum<double>(1.0, 0.5);
+  model.gravity.setZero();
+  idto::SolverParameters params;
+  params.max_iterations = 3;
+  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(10), params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  REQUIRE(!stats.iterations.empty());
+  CHECK(stats.iterations[0].trust_ratio == Approx(1.0).epsilon(1e-6));
+}
+
+TEST_CASE("free-floating box converges through the quaternion path", "[idto][solve]") {
+  const Model model = build_free_box<double>();
+  const int N = 20;
+  const idto::ProblemDefinition p = box_problem(model, N, 0.05);
+  idto::SolverParameters params;
+  params.max_iterations = 40;
+  params.equality_constraints = false;  // thrusters allowed, penalized by R
+  idto::TrajectoryOptimizer opt(model, p, params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  const Eigen::VectorXd err = difference(model, p.q_nom.back(), solution.q.back());
+  CHECK(err.norm() < 0.05);
+  CHECK(stats.final_cost < 2e-2 * stats.initial_cost);
+  for (const auto& q : solution.q) CHECK(std::abs(q.head<4>().norm() - 1.0) < 1e-12);
+  // gradient norm has dropped by orders of magnitude
+  CHECK(stats.iterations.back().gradient_norm < 1e-3 * stats.iterations.front().gradient_norm);
+}
+
+TEST_CASE("equality constraints drive the base wrench of a free box to zero", "[idto][solve]") {
+  // with tau[U] = 0 on all six DoFs the box can only fall freely: a ballistic nominal is feasible
+  const Model model = build_free_box<double>();
+  const int N = 10;
+  const double dt = 0.05;
+  idto::ProblemDefinition p = box_problem(model, N, dt);
+  p.v_init << 0.3, -0.2, 0.1, 0.5, 0.0, 1.0;
+  idto::SolverParameters params;
+  params.max_iterations = 15;
+  idto::TrajectoryOptimizer opt(model, p, params);
+  REQUIRE(opt.has_constraints());
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  CHECK(stats.max_constraint_violation < 1e-6);
+  for (const auto& tau : solution.tau) CHECK(tau.cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(stats.iterations.front().constraint_violation > 1.0);
+}
+
+TEST_CASE("bad solver parameters raise ConfigError", "[idto][errors]") {
+  const Model model = damped_pendulum();
+  idto::SolverParameters params;
+  params.trust_region_initial = -1;
+  CHECK_THROWS_AS(idto::TrajectoryOptimizer(model, test::pendulum_swing_up(), params),
+                  ConfigError);
+  params = {};
+  params.num_threads = 4;
+  CHECK_THROWS_WITH(idto::TrajectoryOptimizer(model, test::pendulum_swing_up(), params),
+                    Catch::Contains("num_threads"));
+  params = {};
+  params.max_iterations = -2;
+  CHECK_THROWS_AS(params.validate(), ConfigError);
+}
+
+TEST_CASE("warm start, MPC shift and no allocation after the first solve", "[idto][mpc][no_malloc]") {
+  const Model model = damped_pendulum();
+  const idto::ProblemDefinition p = test::pendulum_swing_up(20);
+  idto::SolverParameters params;
+  params.max_iterations = 30;
+  idto::TrajectoryOptimizer opt(model, p, params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  const double cold_cost = stats.final_cost;
+
+  // warm start from the solution: the cost starts where it ended
+  opt.set_initial_guess(solution.q);
+  opt.solve(solution, stats);
+  CHECK(stats.initial_cost == Approx(cold_cost));
+
+  // shift by one knot: knot t of the new guess is knot t+1 of the old one
+  const Trajectory before = opt.current_trajectory();
+  opt.set_initial_state(before[1], solution.v[1]);
+  opt.shift_warm_start();
+  const Trajectory& after = opt.current_trajectory();
+  for (int t = 0; t < p.num_steps; ++t) CHECK(after[t][0] == before[t + 1][0]);
+  CHECK(after[p.num_steps][0] == before[p.num_steps][0]);
+
+  // MPC solves: no heap allocation once Solution and SolverStats are sized
+  opt.solve(solution, stats);
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 3; ++k) {
+    opt.set_initial_state(opt.current_trajectory()[1], solution.v[1]);
+    opt.shift_warm_start();
+    opt.solve(solution, stats);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(std::isfinite(stats.final_cost));
+}
+
+TEST_CASE("free box MPC solves with constraints do not allocate", "[idto][no_malloc]") {
+  const Model model = build_free_box<double>();
+  const idto::ProblemDefinition p = box_problem(model, 8, 0.05);
+  idto::SolverParameters params;
+  params.max_iterations = 3;
+  idto::TrajectoryOptimizer opt(model, p, params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  Eigen::internal::set_is_malloc_allowed(false);
+  opt.shift_warm_start();
+  opt.solve(solution, stats);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(stats.num_iterations == 3);
+}
