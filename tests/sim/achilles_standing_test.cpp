@@ -1,0 +1,74 @@
+#include <catch2/catch.hpp>
+
+#include "cimpc/cimpc.hpp"
+#include "cimpc/io/urdf.hpp"
+#include "cimpc/sim/pd_controller.hpp"
+#include "cimpc/sim/simulator.hpp"
+
+using namespace cimpc;
+using Eigen::VectorXd;
+
+namespace {
+
+VectorXd achilles_q0() {
+  VectorXd q(25);
+  q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501, 0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001,
+      0.0, 0.0, 0.0, -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;
+  q.head<4>().normalize();
+  return q;
+}
+
+// the paper's joint gains (hlip-reference.md §11.1), per velocity index
+sim::PdGains paper_gains(const Model& model) {
+  sim::PdGains gains{VectorXd::Zero(model.nv), VectorXd::Zero(model.nv)};
+  const double leg_kp[5] = {800, 800, 800, 900, 150}, leg_kd[5] = {10, 10, 10, 10, 1};
+  const double arm_kp[4] = {100, 100, 100, 100}, arm_kd[4] = {5, 5, 5, 5};
+  for (int side = 0; side < 2; ++side) {
+    const int leg = 6 + 9 * side, arm = leg + 5;
+    for (int j = 0; j < 5; ++j) {
+      gains.kp[leg + j] = leg_kp[j];
+      gains.kd[leg + j] = leg_kd[j];
+    }
+    for (int j = 0; j < 4; ++j) {
+      gains.kp[arm + j] = arm_kp[j];
+      gains.kd[arm + j] = arm_kd[j];
+    }
+  }
+  return gains;
+}
+
+}  // namespace
+
+TEST_CASE("achilles stands on q0 under implicit PD for 2 s without falling or slipping", "[simulator][achilles]") {
+  const Model model = io::load_urdf(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf");
+  sim::Simulator simulator(model, Environment::flat_ground(), sim::SimulatorParameters());
+  const sim::PdGains gains = paper_gains(model);
+  const VectorXd q0 = achilles_q0();
+  const sim::Simulator::PdTarget target{q0, VectorXd::Zero(model.nv), gains.kp, gains.kd};
+  simulator.set_state(q0, VectorXd::Zero(model.nv));
+  const VectorXd zero = VectorXd::Zero(model.nv);
+  Data data(model);
+  auto foot_positions = [&]() {
+    forward_kinematics(model, data, simulator.q());
+    update_frame_placements(model, data);
+    Eigen::Matrix<double, 3, 2> feet;
+    feet.col(0) = data.X_WF[model.frame_id("left_foot")].p;
+    feet.col(1) = data.X_WF[model.frame_id("right_foot")].p;
+    return feet;
+  };
+  // settle, then hold
+  for (int i = 0; i < 500; ++i) simulator.step(zero, &target);
+  const VectorXd q_settled = simulator.q();
+  const auto feet_settled = foot_positions();
+  for (int i = 0; i < 1500; ++i) simulator.step(zero, &target);
+  CHECK(std::abs(simulator.q()[6] - q0[6]) < 0.01);  // base height near the published pose
+  // PD to a fixed pose leaves a lightly damped sagittal sway about the ankles (ankle Kd = 1):
+  // bounded, with no lateral drift and no yaw
+  CHECK(std::abs(simulator.q()[4] - q_settled[4]) < 0.03);
+  CHECK(std::abs(simulator.q()[5]) < 1e-4);
+  CHECK(std::abs(simulator.q()[3]) < 1e-4);
+  CHECK((foot_positions() - feet_settled).cwiseAbs().maxCoeff() < 1e-3);  // no foot slip
+  int in_contact = 0;
+  for (const auto& c : simulator.contacts()) in_contact += c.active ? 1 : 0;
+  CHECK(in_contact == 4);  // heels and toes, no hands
+}
