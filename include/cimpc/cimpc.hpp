@@ -27,6 +27,7 @@
 #include "cimpc/algorithm/aba_derivatives.hpp"
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/algorithm/crba.hpp"
+#include "cimpc/algorithm/inverse_kinematics.hpp"
 #include "cimpc/algorithm/jacobian.hpp"
 #include "cimpc/algorithm/kinematics.hpp"
 #include "cimpc/algorithm/rnea.hpp"
