@@ -4,6 +4,7 @@
 #include <sstream>
 #include <string>
 
+#include "cimpc/contact/compliant_contact.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/core/types.hpp"
 
@@ -60,6 +61,8 @@ struct SolverParametersTpl {
   /// and the q-derivative of the contact term).
   Scalar finite_difference_step = Scalar(1e-6);
   int num_threads = 1;  ///< only 1 is implemented; other values are rejected
+  /// Global compliant-contact parameters of §2 (defaults of §2.7).
+  ContactParametersTpl<Scalar> contact;
 
   /// Throws ConfigError naming the first invalid field.
   void validate() const {
@@ -97,6 +100,7 @@ struct SolverParametersTpl {
     non_negative(step_abs_tol, "step_abs_tol");
     non_negative(step_rel_tol, "step_rel_tol");
     positive(finite_difference_step, "finite_difference_step");
+    contact.validate();
     if (num_threads != 1) fail("'num_threads' = " + std::to_string(num_threads) +
                                ": only 1 thread is implemented");
   }

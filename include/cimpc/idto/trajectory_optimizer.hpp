@@ -6,8 +6,13 @@
 
 #include <Eigen/Core>
 
+#include "cimpc/algorithm/jacobian.hpp"
+#include "cimpc/algorithm/kinematics.hpp"
 #include "cimpc/algorithm/rnea.hpp"
 #include "cimpc/algorithm/rnea_derivatives.hpp"
+#include "cimpc/contact/compliant_contact.hpp"
+#include "cimpc/contact/environment.hpp"
+#include "cimpc/contact/signed_distance.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/idto/constrained_step.hpp"
 #include "cimpc/idto/penta_diagonal_matrix.hpp"
@@ -67,6 +72,9 @@ struct SolutionTpl {
   std::vector<VectorX<Scalar>> q;    ///< N + 1 configurations
   std::vector<VectorX<Scalar>> v;    ///< N + 1 velocities (v[0] = v_init)
   std::vector<VectorX<Scalar>> tau;  ///< N generalized forces, unactuated rows included
+  /// Net contact force on each robot sphere (model.contact_spheres order) in W at every knot,
+  /// contact_forces[t][s], t = 0..N (knot 0 at q_init, v_init).
+  std::vector<std::vector<Vector3<Scalar>>> contact_forces;
   Scalar cost = Scalar(0);
 };
 
@@ -98,10 +106,17 @@ class TrajectoryOptimizerTpl {
   /// buffer. The initial guess is q_t = q_init for every knot.
   TrajectoryOptimizerTpl(const Model& model, const Problem& problem,
                          const Parameters& parameters = {});
+  /// With contact (§2): every sphere of model.contact_spheres against every shape of the
+  /// environment, with parameters.contact. tau includes -sum J_c^T f.
+  TrajectoryOptimizerTpl(const Model& model, const EnvironmentTpl<Scalar>& environment,
+                         const Problem& problem, const Parameters& parameters = {});
 
   const Model& model() const { return model_; }
   const Problem& problem() const { return problem_; }
   const Parameters& parameters() const { return parameters_; }
+  const EnvironmentTpl<Scalar>& environment() const { return environment_; }
+  /// True when the model has contact spheres and the environment has shapes.
+  bool has_contact() const { return has_contact_; }
   int num_steps() const { return N_; }
   /// Unactuated velocity indices (§7.1).
   const std::vector<int>& unactuated_dofs() const { return unactuated_; }
@@ -154,6 +169,7 @@ class TrajectoryOptimizerTpl {
     std::vector<Matrix3<Scalar>> rot_q;   // (N+1) x nfree: J_l^{-1}(e_q rotation)
     std::vector<Matrix3<Scalar>> rot_v0;  // (N+1) x nfree: J_l^{-1}(phi_t), d v_t / d q_t
     std::vector<Matrix3<Scalar>> rot_vm;  // (N+1) x nfree: J_r^{-1}(phi_t), -d v_t / d q_{t-1}
+    std::vector<Vector3<Scalar>> contact_force;  // (N+1) x nspheres, knot-major
     VectorX<Scalar> h;              // N nu
     Scalar cost = Scalar(0);
     Scalar merit = Scalar(0);
@@ -164,9 +180,18 @@ class TrajectoryOptimizerTpl {
   // v_t from q_{t-1}, q_t (t >= 1) and the rotation Jacobians
   void calc_velocity(const VectorX<Scalar>& q_prev, const VectorX<Scalar>& q, VectorX<Scalar>& v,
                      Matrix3<Scalar>* rot_v0, Matrix3<Scalar>* rot_vm);
-  // tau = ID(q, v, a) + D v (rigid part with damping)
+  // tau = ID(q, v, a) + D v - sum J_c^T f (§1.4); sphere_forces (nspheres) may be null
   void calc_inverse_dynamics(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
-                             const VectorX<Scalar>& a, VectorX<Scalar>& tau);
+                             const VectorX<Scalar>& a, VectorX<Scalar>& tau,
+                             Vector3<Scalar>* sphere_forces = nullptr);
+  // tau -= sum J_c^T f at (q, v); dtau_dv -= J_c^T df/dv_rel J_c if given. Returns whether
+  // any pair lies within the query cutoff (§2.6).
+  bool add_contact_forces(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
+                          VectorX<Scalar>& tau, MatrixX<Scalar>* dtau_dv,
+                          Vector3<Scalar>* sphere_forces);
+  // Dq += d(-sum J_c^T f)/dq by central differences in the tangent space, Dv exact
+  void add_contact_derivatives(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
+                               MatrixX<Scalar>& Dq, MatrixX<Scalar>& Dv);
   void calc_values(const Trajectory& q, Values& values);
   // T+, T0, T- into T_plus_ ... from the cached values
   void calc_partials(const Trajectory& q, const Values& values);
@@ -200,9 +225,19 @@ class TrajectoryOptimizerTpl {
   }
 
   Model model_;
+  EnvironmentTpl<Scalar> environment_;
   Problem problem_;
   Parameters parameters_;
   DataTpl<Scalar> data_;
+  DataTpl<Scalar> contact_data_;
+  bool has_contact_ = false;
+  int nspheres_ = 0;
+  Scalar phi_max_;
+  std::vector<SignedDistanceTpl<Scalar>> pairs_;
+  ContactForceTpl<Scalar> contact_force_;
+  Matrix3X<Scalar> Jc_;
+  Matrix3X<Scalar> dfJ_;
+  VectorX<Scalar> tau_c_p_, tau_c_m_, q_c_pert_;
   int N_;
   int nq_;
   int nv_;

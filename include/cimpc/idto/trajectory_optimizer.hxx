@@ -44,10 +44,20 @@ inline double elapsed_ms(std::chrono::steady_clock::time_point start) {
 template <typename Scalar>
 TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model, const Problem& problem,
                                                        const Parameters& parameters)
+    : TrajectoryOptimizerTpl(model, EnvironmentTpl<Scalar>(), problem, parameters) {}
+
+template <typename Scalar>
+TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
+                                                       const EnvironmentTpl<Scalar>& environment,
+                                                       const Problem& problem,
+                                                       const Parameters& parameters)
     : model_(model),
+      environment_(environment),
       problem_(problem),
       parameters_(parameters),
       data_(model),
+      contact_data_(model),
+      phi_max_(0),
       N_(problem.num_steps),
       nq_(model.nq),
       nv_(model.nv),
@@ -72,6 +82,16 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model, const
       for (int k = 0; k < 6; ++k) unactuated_.push_back(iv + k);
   }
   nu_ = static_cast<int>(unactuated_.size());
+  environment_.validate();
+  nspheres_ = static_cast<int>(model_.contact_spheres.size());
+  has_contact_ = nspheres_ > 0 && environment_.num_shapes() > 0;
+  if (has_contact_) phi_max_ = query_cutoff_distance(parameters_.contact);
+  pairs_.reserve(static_cast<std::size_t>(environment_.num_shapes()));
+  Jc_ = Matrix3X<Scalar>::Zero(3, nv_);
+  dfJ_ = Jc_;
+  tau_c_p_ = VectorX<Scalar>::Zero(nv_);
+  tau_c_m_ = tau_c_p_;
+  q_c_pert_ = problem_.q_init;
 
   const int n = N_ + 1;
   q_.assign(n, problem_.q_init);
@@ -125,6 +145,8 @@ void TrajectoryOptimizerTpl<Scalar>::allocate_values(Values& values) const {
   values.rot_v0.assign(nrot, Matrix3<Scalar>::Identity());
   values.rot_vm.assign(nrot, Matrix3<Scalar>::Identity());
   values.h = VectorX<Scalar>::Zero(N_ * nu_);
+  values.contact_force.assign(static_cast<std::size_t>((N_ + 1) * nspheres_),
+                              Vector3<Scalar>::Zero());
 }
 
 // ---------------------------------------------------------------- problem updates
@@ -203,10 +225,71 @@ template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_inverse_dynamics(const VectorX<Scalar>& q,
                                                            const VectorX<Scalar>& v,
                                                            const VectorX<Scalar>& a,
-                                                           VectorX<Scalar>& tau) {
-  // §1.4: tau = M a + C v - tau_g + D v (all at the end of the interval)
+                                                           VectorX<Scalar>& tau,
+                                                           Vector3<Scalar>* sphere_forces) {
+  // §1.4: tau = M a + C v - tau_g + D v - sum J_c^T f (all at the end of the interval)
   tau = rnea(model_, data_, q, v, a);
   tau.array() += model_.damping.array() * v.array();
+  if (has_contact_) add_contact_forces(q, v, tau, nullptr, sphere_forces);
+}
+
+template <typename Scalar>
+bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(const VectorX<Scalar>& q,
+                                                        const VectorX<Scalar>& v,
+                                                        VectorX<Scalar>& tau,
+                                                        MatrixX<Scalar>* dtau_dv,
+                                                        Vector3<Scalar>* sphere_forces) {
+  // §2: every robot sphere against every environment shape within the cutoff phi_max
+  forward_kinematics(model_, contact_data_, q);
+  bool any = false;
+  for (int s = 0; s < nspheres_; ++s) {
+    const ContactSphereTpl<Scalar>& sphere = model_.contact_spheres[s];
+    const Vector3<Scalar> c = contact_data_.X_WB[sphere.body].act_point(sphere.p_BC);
+    if (sphere_forces) sphere_forces[s].setZero();
+    calc_signed_distances(environment_, c, sphere.radius, phi_max_, pairs_);
+    for (const SignedDistanceTpl<Scalar>& pair : pairs_) {
+      any = true;
+      // J_c: translational Jacobian of B's material point at the contact point (§2.2)
+      point_jacobian(model_, contact_data_, sphere.body, pair.p_WC, Jc_);
+      const Vector3<Scalar> v_rel = Jc_ * v;
+      if (dtau_dv) {
+        calc_contact_force_derivatives(parameters_.contact, pair.phi, pair.n, v_rel,
+                                       contact_force_);
+        // d(-J^T f)/dv = -J^T (df/dv_rel) J (J does not depend on v)
+        dfJ_.noalias() = contact_force_.df_dvrel * Jc_;
+        dtau_dv->noalias() -= Jc_.transpose() * dfJ_;
+      } else {
+        calc_contact_force(parameters_.contact, pair.phi, pair.n, v_rel, contact_force_);
+      }
+      // §2.5: tau_contact = -J_c^T f
+      tau.noalias() -= Jc_.transpose() * contact_force_.f;
+      if (sphere_forces) sphere_forces[s] += contact_force_.f;
+    }
+  }
+  return any;
+}
+
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(const VectorX<Scalar>& q,
+                                                             const VectorX<Scalar>& v,
+                                                             MatrixX<Scalar>& Dq,
+                                                             MatrixX<Scalar>& Dv) {
+  // exact in v; central differences in q (d(J_c^T f)/dq needs second-order kinematics)
+  tau_c_p_.setZero();
+  if (!add_contact_forces(q, v, tau_c_p_, &Dv, nullptr)) return;  // no pair: zero partials
+  const Scalar h = parameters_.finite_difference_step;
+  for (int i = 0; i < nv_; ++i) {
+    dv_tmp_.setZero();
+    dv_tmp_[i] = h;
+    integrate(model_, q, dv_tmp_, q_c_pert_);
+    tau_c_p_.setZero();
+    add_contact_forces(q_c_pert_, v, tau_c_p_, nullptr, nullptr);
+    dv_tmp_[i] = -h;
+    integrate(model_, q, dv_tmp_, q_c_pert_);
+    tau_c_m_.setZero();
+    add_contact_forces(q_c_pert_, v, tau_c_m_, nullptr, nullptr);
+    Dq.col(i) += (tau_c_p_ - tau_c_m_) / (Scalar(2) * h);
+  }
 }
 
 template <typename Scalar>
@@ -219,7 +302,13 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& va
   }
   for (int t = 0; t < N_; ++t) {
     values.a[t] = (values.v[t + 1] - values.v[t]) / dt_;
-    calc_inverse_dynamics(q[t + 1], values.v[t + 1], values.a[t], values.tau[t]);
+    calc_inverse_dynamics(q[t + 1], values.v[t + 1], values.a[t], values.tau[t],
+                          nspheres_ ? &values.contact_force[(t + 1) * nspheres_] : nullptr);
+  }
+  // contact forces at knot 0 (reported only; they do not enter the cost)
+  if (has_contact_) {
+    w_tmp_.setZero();
+    add_contact_forces(q[0], values.v[0], w_tmp_, nullptr, &values.contact_force[0]);
   }
   // tracking errors in the tangent space and their Jacobians J_l^{-1}
   for (int t = 0; t <= N_; ++t) {
@@ -324,6 +413,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(const Trajectory& q,
     Dq_ = data_.dtau_dq;
     Dv_ = data_.dtau_dv;
     Dv_.diagonal() += model_.damping;
+    if (has_contact_) add_contact_derivatives(q[k], values.v[k], Dq_, Dv_);
     const MatrixX<Scalar>& M = data_.M;
     P_ = Dv_ + inv_dt * M;
     T_plus_[t] = Dq_;
@@ -743,6 +833,12 @@ void TrajectoryOptimizerTpl<Scalar>::fill_solution(Solution& solution) const {
     solution.q[t] = q_[t];
     solution.v[t] = values_.v[t];
     if (t < N_) solution.tau[t] = values_.tau[t];
+  }
+  solution.contact_forces.resize(N_ + 1);
+  for (int t = 0; t <= N_; ++t) {
+    solution.contact_forces[t].resize(nspheres_);
+    for (int s = 0; s < nspheres_; ++s)
+      solution.contact_forces[t][s] = values_.contact_force[t * nspheres_ + s];
   }
   solution.cost = values_.cost;
 }

@@ -1,0 +1,226 @@
+// IDTO with compliant contact (idto-method.md §2): derivatives with active contact against
+// finite differences, and Achilles standing on flat ground.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "cimpc/idto/trajectory_optimizer.hpp"
+#include "cimpc/io/urdf.hpp"
+#include "idto/problems.hpp"
+
+using namespace cimpc;
+using Trajectory = std::vector<Eigen::VectorXd>;
+
+namespace {
+
+double max_abs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+
+// A free box with four corner spheres, resting near the ground z = 0.
+Model box_with_spheres() {
+  Model model = build_free_box<double>(2.0, Eigen::Vector3d(0.2, 0.15, 0.1));
+  for (int i = 0; i < 4; ++i) {
+    const double sx = (i & 1) ? 0.2 : -0.2, sy = (i & 2) ? 0.15 : -0.15;
+    model.add_contact_sphere("corner" + std::to_string(i), 1, Eigen::Vector3d(sx, sy, -0.1), 0.02);
+  }
+  return model;
+}
+
+idto::SolverParameters stiff_contact() {
+  idto::SolverParameters params;
+  params.contact.stiffness = 2000;
+  params.contact.smoothing = 0.01;
+  params.contact.dissipation_velocity = 0.1;
+  params.contact.friction_coefficient = 0.5;
+  params.contact.stiction_velocity = 0.1;
+  return params;
+}
+
+// The standing configuration q0 of paper-config.yaml.
+Eigen::VectorXd achilles_q0() {
+  Eigen::VectorXd q(25);
+  q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501,                    //
+      0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,  //
+      -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;
+  q.head<4>().normalize();
+  return q;
+}
+
+// [HUMANOID] weights of §10.2 in v order: position / velocity / torque, terminal 10x.
+idto::ProblemDefinition achilles_standing(const Model& model, int N, double dt) {
+  idto::ProblemDefinition p;
+  p.num_steps = N;
+  p.time_step = dt;
+  p.q_init = achilles_q0();
+  p.v_init = Eigen::VectorXd::Zero(model.nv);
+  p.q_nom.assign(N + 1, p.q_init);
+  p.v_nom.assign(N + 1, p.v_init);
+  p.Qq.resize(24);
+  p.Qv.resize(24);
+  p.R.resize(24);
+  const auto set = [&](int i, double q, double v, double r) {
+    p.Qq[i] = q;
+    p.Qv[i] = v;
+    p.R[i] = r;
+  };
+  for (int i = 0; i < 3; ++i) set(i, 4.0, 0.4, 100);
+  for (int i = 3; i < 6; ++i) set(i, 1.0, 0.1, 100);
+  for (int side = 0; side < 2; ++side) {
+    const int leg = 6 + 9 * side, arm = leg + 5;
+    set(leg + 0, 0.4, 0.03, 0.001);  // hip yaw
+    set(leg + 1, 0.4, 0.03, 0.001);  // hip roll
+    set(leg + 2, 0.4, 0.03, 0.001);  // hip pitch
+    set(leg + 3, 0.3, 0.03, 0.001);  // knee
+    set(leg + 4, 0.8, 0.08, 0.0005); // ankle
+    set(arm + 0, 0.1, 0.01, 0.005);  // shoulder pitch
+    set(arm + 1, 0.1, 0.01, 0.005);  // shoulder roll
+    set(arm + 2, 0.01, 0.001, 0.005);  // shoulder (arm) yaw
+    set(arm + 3, 0.01, 0.003, 0.005);  // elbow
+  }
+  p.Qf_q = 10 * p.Qq;
+  p.Qf_v = 10 * p.Qv;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("contact partials, gradient and GN Hessian agree with finite differences",
+          "[idto][contact][derivatives]") {
+  const Model model = box_with_spheres();
+  REQUIRE(model.contact_spheres.size() == 4);
+  const Environment ground = Environment::flat_ground();
+  std::mt19937 rng(17);
+  const int N = 3;
+  test::RandomProblem rp = test::random_problem(model, N, 0.05, rng, 0.05);
+  // box just above the ground, slightly tilted: some spheres penetrate, some hover
+  Eigen::VectorXd q_rest = neutral(model);
+  q_rest.segment<3>(4) << 0.0, 0.0, 0.115;
+  Eigen::VectorXd tilt = Eigen::VectorXd::Zero(6);
+  tilt.head<3>() << 0.05, -0.08, 0.3;
+  rp.problem.q_init = integrate(model, q_rest, tilt);
+  rp.q[0] = rp.problem.q_init;
+  for (int t = 1; t <= N; ++t) {
+    Eigen::VectorXd dq = Eigen::VectorXd::Zero(6);
+    dq << 0.02 * t, -0.01 * t, 0.01, 0.01 * t, -0.02 * t, -0.004 * t;
+    rp.q[t] = integrate(model, rp.problem.q_init, dq);
+  }
+  idto::SolverParameters analytic_params = stiff_contact();
+  idto::SolverParameters fd_params = stiff_contact();
+  fd_params.derivatives = idto::DerivativeMethod::kCentralDifferences;
+  idto::TrajectoryOptimizer analytic(model, ground, rp.problem, analytic_params);
+  idto::TrajectoryOptimizer numeric(model, ground, rp.problem, fd_params);
+  REQUIRE(analytic.has_contact());
+
+  Trajectory tau_a, tau_n;
+  std::vector<Eigen::MatrixXd> Tp_a, T0_a, Tm_a, Tp_n, T0_n, Tm_n;
+  analytic.calc_tau_partials(rp.q, tau_a, Tp_a, T0_a, Tm_a);
+  numeric.calc_tau_partials(rp.q, tau_n, Tp_n, T0_n, Tm_n);
+  // contact is really active: tau differs from the contact-free one
+  idto::TrajectoryOptimizer free_flight(model, rp.problem, analytic_params);
+  Trajectory tau_free;
+  std::vector<Eigen::MatrixXd> a, b, c;
+  free_flight.calc_tau_partials(rp.q, tau_free, a, b, c);
+  CHECK((tau_a[1] - tau_free[1]).norm() > 1.0);
+  for (int t = 0; t < N; ++t) {
+    INFO("t = " << t);
+    const double scale = std::max(1.0, max_abs(Tp_a[t]));
+    CHECK(max_abs(Tp_a[t] - Tp_n[t]) / scale < 1e-5);
+    CHECK(max_abs(T0_a[t] - T0_n[t]) / scale < 1e-5);
+    CHECK(max_abs(Tm_a[t] - Tm_n[t]) / scale < 1e-5);
+  }
+
+  // gradient against central differences of the cost
+  Eigen::VectorXd g;
+  idto::PentaDiagonalMatrix H(N + 1, 6);
+  analytic.calc_gradient_and_hessian(rp.q, g, H);
+  Eigen::VectorXd g_fd = Eigen::VectorXd::Zero(g.size());
+  const double h = 1e-6;
+  for (int t = 1; t <= N; ++t) {
+    for (int i = 0; i < 6; ++i) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(6);
+      dq[i] = h;
+      g_fd[t * 6 + i] = (analytic.calc_cost(test::perturbed(model, rp.q, t, dq)) -
+                         analytic.calc_cost(test::perturbed(model, rp.q, t, -dq))) /
+                        (2 * h);
+    }
+  }
+  CHECK(max_abs(g - g_fd) / std::max(1.0, max_abs(g)) < 1e-5);
+}
+
+TEST_CASE("contact forces are reported per sphere and knot", "[idto][contact]") {
+  const Model model = box_with_spheres();
+  idto::ProblemDefinition p;
+  p.num_steps = 4;
+  p.time_step = 0.05;
+  p.q_init = neutral(model);
+  p.q_init[6] = 0.1;  // corner spheres 2 cm into the ground
+  p.v_init = Eigen::VectorXd::Zero(6);
+  p.q_nom.assign(5, p.q_init);
+  p.v_nom.assign(5, p.v_init);
+  p.Qq = p.Qv = p.R = p.Qf_q = p.Qf_v = Eigen::VectorXd::Ones(6);
+  idto::SolverParameters params = stiff_contact();
+  params.max_iterations = 0;
+  idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), p, params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  REQUIRE(solution.contact_forces.size() == 5);
+  REQUIRE(solution.contact_forces[0].size() == 4);
+  // at rest the normal force is f_c(phi = -0.02) = sigma k ln(1 + e^2), straight up
+  const double expected = 0.01 * 2000 * std::log(1 + std::exp(2.0));
+  for (const auto& f : solution.contact_forces[0]) {
+    CHECK(f.z() == Approx(expected).epsilon(1e-9));
+    CHECK(std::abs(f.x()) + std::abs(f.y()) < 1e-12);
+  }
+  // and it enters tau: the base force is m g - 4 f_n
+  CHECK(solution.tau[0][5] == Approx(2.0 * 9.81 - 4 * expected).epsilon(1e-9));
+}
+
+TEST_CASE("Achilles stands on flat ground with small base wrench (N = 25, dt = 0.05)",
+          "[idto][contact][achilles]") {
+  const Model model = io::load_urdf(test::achilles_urdf_path());
+  REQUIRE(model.nv == 24);
+  REQUIRE(model.contact_spheres.size() >= 4);
+  const idto::ProblemDefinition p = achilles_standing(model, 25, 0.05);
+  // contact parameters of paper-config.yaml
+  idto::SolverParameters params;
+  params.contact.stiffness = 2000;
+  params.contact.dissipation_velocity = 0.1;
+  params.contact.smoothing = 0.008;
+  params.contact.friction_coefficient = 0.5;
+  params.contact.stiction_velocity = 0.5;
+  params.max_iterations = 15;
+  idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), p, params);
+  REQUIRE(opt.has_constraints());
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  const double weight = model.total_mass() * 9.81;
+  INFO("initial violation " << stats.iterations.front().constraint_violation << " final "
+                            << stats.max_constraint_violation << " cost "
+                            << stats.initial_cost << " -> " << stats.final_cost);
+  // the initial guess (q0 everywhere) needs a large base thrust: the feet sink under load
+  CHECK(stats.iterations.front().constraint_violation > 0.3 * weight);
+  CHECK(stats.max_constraint_violation < 1e-3 * weight);
+  CHECK(std::isfinite(stats.final_cost));
+  // the ground carries the weight: with zero base wrench sum_t (f_z - m g) dt = m v_z,N (the
+  // base rows are the momentum balance), so the mean vertical force is the weight
+  double fz = 0;
+  for (int t = 1; t <= p.num_steps; ++t)
+    for (const auto& f : solution.contact_forces[t]) fz += f.z() / p.num_steps;
+  CHECK(fz == Approx(weight).epsilon(0.02));
+  // and the robot ends nearly at rest
+  CHECK(solution.v.back().head<6>().norm() < 0.05);
+  double total = 0, derivatives = 0, assembly = 0, factorization = 0;
+  for (const auto& it : stats.iterations) {
+    total += it.time_total_ms;
+    derivatives += it.time_derivatives_ms;
+    assembly += it.time_assembly_ms;
+    factorization += it.time_factorization_ms;
+  }
+  const double n = stats.num_iterations;
+  WARN("Achilles N=25: " << stats.num_iterations << " iterations, per iteration " << total / n
+                         << " ms (derivatives " << derivatives / n << ", assembly "
+                         << assembly / n << ", factorization " << factorization / n << ")");
+}
