@@ -113,7 +113,7 @@ class Reporter {
   std::string source_;
 };
 
-inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+inline std::string quote_name(const std::string& s) { return "'" + s + "'"; }
 
 /// Parse exactly `count` finite numbers separated by whitespace; false on any defect.
 inline bool parse_numbers(const char* text, double* out, int count) {
@@ -350,7 +350,7 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
        el = el->NextSiblingElement("link")) {
     const char* name = el->Attribute("name");
     if (name == nullptr || *name == '\0') rep.fail(el->GetLineNum(), "<link>", "missing name");
-    const std::string where = "link " + quoted(name);
+    const std::string where = "link " + quote_name(name);
     if (link_index.count(name) != 0) rep.fail(el->GetLineNum(), where, "duplicate link name");
     Link link;
     link.name = name;
@@ -368,7 +368,7 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
        el = el->NextSiblingElement("joint")) {
     const char* name = el->Attribute("name");
     if (name == nullptr || *name == '\0') rep.fail(el->GetLineNum(), "<joint>", "missing name");
-    const std::string where = "joint " + quoted(name);
+    const std::string where = "joint " + quote_name(name);
     if (joint_index.count(name) != 0) rep.fail(el->GetLineNum(), where, "duplicate joint name");
     Joint joint;
     joint.name = name;
@@ -390,8 +390,8 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
     Link& child = out.links[joint.child];
     if (child.parent_joint >= 0)
       rep.fail(joint.line, where,
-               "link " + quoted(child.name) + " has two parents (also child of joint " +
-                   quoted(out.joints[child.parent_joint].name) + ")");
+               "link " + quote_name(child.name) + " has two parents (also child of joint " +
+                   quote_name(out.joints[child.parent_joint].name) + ")");
     const int j = static_cast<int>(out.joints.size());
     child.parent_joint = j;
     out.links[joint.parent].child_joints.push_back(j);
@@ -405,7 +405,7 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
     if (out.links[l].parent_joint < 0) roots.push_back(l);
   if (roots.size() > 1) {
     std::string names;
-    for (int l : roots) names += (names.empty() ? "" : ", ") + quoted(out.links[l].name);
+    for (int l : roots) names += (names.empty() ? "" : ", ") + quote_name(out.links[l].name);
     rep.fail(out.links[roots[1]].line, "<robot>",
              "several root links (links without a parent joint): " + names);
   }
@@ -429,14 +429,14 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
       seen[a] = step;
       a = out.joints[out.links[a].parent_joint].parent;
     }
-    std::string chain = quoted(out.links[a].name);
+    std::string chain = quote_name(out.links[a].name);
     int b = a;
     do {
       b = out.joints[out.links[b].parent_joint].parent;
-      chain += " <- " + quoted(out.links[b].name);
+      chain += " <- " + quote_name(out.links[b].name);
     } while (b != a);
     const Joint& closing = out.joints[out.links[a].parent_joint];
-    rep.fail(closing.line, "joint " + quoted(closing.name),
+    rep.fail(closing.line, "joint " + quote_name(closing.name),
              "the joints form a cycle (child <- parent): " + chain +
                  (roots.empty() ? "; there is no root link" : ""));
   }
@@ -456,19 +456,19 @@ class Builder {
     if (options_.floating_base) {
       for (const Joint& joint : doc_.joints)
         if (joint.name == kRootJointName && joint.kind != Kind::kFixed)
-          rep_.fail(joint.line, "joint " + quoted(joint.name),
+          rep_.fail(joint.line, "joint " + quote_name(joint.name),
                     "name clashes with the free joint the loader adds under the root");
       if (root.name == "world")
         rep_.fail(root.line, "link 'world'",
                   "a root link named 'world' cannot get a floating base; set "
                   "UrdfOptions::floating_base = false to weld it to the world");
-      guard(root.line, "link " + quoted(root.name), [&] {
+      guard(root.line, "link " + quote_name(root.name), [&] {
         root_body = model_.add_body(0, JointType::kFree, Transform(), Vector3<double>::Zero(),
                                     kRootJointName, root.name, root.inertia);
       });
     } else {
       // welded to the world: the root's own inertia does not move, so it is dropped
-      guard(root.line, "link " + quoted(root.name),
+      guard(root.line, "link " + quote_name(root.name),
             [&] { model_.add_frame(root.name, 0, Transform()); });
     }
     add_collisions(root, root_body, Transform());
@@ -499,7 +499,7 @@ class Builder {
       const Geometry& g = link.collisions[k];
       const std::string name = n == 1 ? link.name : link.name + "_" + std::to_string(k);
       const Transform X_BG = X_BL * g.X_LG;
-      guard(g.line, "link " + quoted(link.name) + " <collision>", [&] {
+      guard(g.line, "link " + quote_name(link.name) + " <collision>", [&] {
         if (g.is_sphere)
           model_.add_contact_sphere(name, body, X_BG.p, g.radius);
         else
@@ -513,7 +513,7 @@ class Builder {
     for (int j : doc_.links[l].child_joints) {
       const Joint& joint = doc_.joints[j];
       const Link& child = doc_.links[joint.child];
-      const std::string where = "joint " + quoted(joint.name);
+      const std::string where = "joint " + quote_name(joint.name);
       // joint frame (= child link frame at q = 0) in the body frame
       const Transform X_BJ = X_BL * joint.X_PJ;
       switch (joint.kind) {

@@ -182,7 +182,7 @@ class Simulator {
     normalize(model_, q_next);
     q_ = q_next;
     time_ += dt;
-    if (!internal::all_finite(q_) || !internal::all_finite(v_)) {
+    if (!cimpc::internal::all_finite(q_) || !cimpc::internal::all_finite(v_)) {
       std::ostringstream msg;
       msg << "simulator: state became non-finite at t = " << time_ << " s";
       throw SimulationError(msg.str());

@@ -1,0 +1,13 @@
+# achilles_walk: the Achilles humanoid in closed loop in the built-in simulator.
+add_executable(achilles_walk walk.cpp)
+target_link_libraries(achilles_walk PRIVATE cimpc::cimpc cimpc::io)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(achilles_walk PRIVATE CLI11::CLI11)
+else()
+  message(FATAL_ERROR "achilles_walk needs CLI11 (Debian package libcli11-dev)")
+endif()
+target_compile_definitions(achilles_walk PRIVATE
+  CIMPC_ACHILLES_URDF="${CMAKE_CURRENT_SOURCE_DIR}/achilles.urdf")
+if(COMMAND cimpc_set_warnings)
+  cimpc_set_warnings(achilles_walk)
+endif()

@@ -1,0 +1,276 @@
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cimpc/algorithm/center_of_mass.hpp"
+#include "cimpc/algorithm/jacobian.hpp"
+#include "cimpc/hlip/reference_generator.hpp"
+#include "cimpc/sim/scenario.hpp"
+#include "cimpc/sim/simulator.hpp"
+
+namespace cimpc::sim {
+
+/// Which controller closes the loop (hlip-reference.md §12).
+enum class ControllerKind {
+  kHlip,  ///< HLIP-only baseline: the reference of knot 0 tracked by joint PD, no feed-forward
+};
+
+inline ControllerKind parse_controller(const std::string& name) {
+  if (name == "hlip") return ControllerKind::kHlip;
+  if (name == "proposed" || name == "mpc")
+    throw ConfigError("controller '" + name +
+                      "' needs the contact-implicit MPC loop, which this version does not have yet; "
+                      "use --controller hlip");
+  throw ConfigError("unknown controller '" + name + "' (expected hlip, proposed or mpc)");
+}
+
+/// Settings of the closed loop on Achilles (defaults: paper-config.yaml, written here).
+struct WalkerParameters {
+  SimulatorParameters simulator;
+  /// joint PD gains per velocity index (hlip-reference.md §11.1)
+  Eigen::VectorXd kp, kd;
+  Eigen::VectorXd q_standing;  ///< q0, size 25
+  hlip::ReferenceGeneratorParameters reference;
+  hlip::GaitParameters gait;
+  double fall_height = 0.1;       ///< [m] the run is a fall when the torso origin goes below
+  double log_period = 0.01;       ///< [s] between log rows
+
+  static WalkerParameters paper_defaults() {
+    WalkerParameters p;
+    p.kp = Eigen::VectorXd::Zero(24);
+    p.kd = Eigen::VectorXd::Zero(24);
+    const double leg_kp[5] = {800, 800, 800, 900, 150}, leg_kd[5] = {10, 10, 10, 10, 1};
+    const double arm_kp = 100, arm_kd = 5;
+    for (int side = 0; side < 2; ++side) {
+      const int leg = 6 + 9 * side;
+      for (int j = 0; j < 5; ++j) {
+        p.kp[leg + j] = leg_kp[j];
+        p.kd[leg + j] = leg_kd[j];
+      }
+      for (int j = 0; j < 4; ++j) {
+        p.kp[leg + 5 + j] = arm_kp;
+        p.kd[leg + 5 + j] = arm_kd;
+      }
+    }
+    p.q_standing.resize(25);
+    p.q_standing << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501, 0.0, -0.0002, -0.4752, 1.0012,
+        -0.5245, 0.0001, 0.0, 0.0, 0.0, -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0,
+        0.0;
+    p.q_standing.head<4>().normalize();
+    // the HLIP-only baseline re-plans every simulator step over 3 knots 5 ms apart (§12)
+    p.reference.options.num_intervals = 2;
+    p.reference.options.dt = 0.005;
+    p.reference.options.alpha_override = 1.0;
+    return p;
+  }
+};
+
+/// One row of the log.
+struct LogRow {
+  double t = 0;
+  Eigen::VectorXd q, v, tau;
+  hlip::HlipCommand command;
+  std::vector<Eigen::Vector3d> contact_force_W;  ///< per model contact sphere
+  double controller_ms = 0;                       ///< time of the controller call
+};
+
+/// What summary.json reports.
+struct RunSummary {
+  bool fell = false;
+  std::string failure;  ///< why the run stopped early, empty otherwise
+  double duration_s = 0;
+  double distance_m = 0;
+  double mean_abs_vx_error_hold = 0;
+  double rms_vx_error_hold = 0;
+  double heel_first_fraction = 0;
+  double toe_first_fraction = 0;
+  int forward_touchdowns = 0, backward_touchdowns = 0;
+  double controller_ms_p50 = 0, controller_ms_p99 = 0, controller_ms_max = 0;
+  double real_time_factor = 0;
+  bool hand_contact = false;
+  double final_heading_error_deg = 0;
+};
+
+struct RunResult {
+  std::vector<LogRow> log;
+  RunSummary summary;
+  std::vector<std::string> sphere_names;
+};
+
+namespace internal {
+
+inline double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+inline double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double idx = p * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(idx));
+  const std::size_t hi = std::min(values.size() - 1, lo + 1);
+  return values[lo] + (idx - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+}  // namespace internal
+
+/// Runs a scenario in closed loop: controller -> implicit joint PD in the simulator.
+/// Every error of the simulator or the controller ends the run as a fall, with its message
+/// (hlip-reference.md §13: any early stop counts as a fall).
+inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
+                                 ControllerKind controller, const WalkerParameters& params,
+                                 const std::function<void(double)>& progress = nullptr) {
+  scenario.validate();
+  CIMPC_CHECK(controller == ControllerKind::kHlip, "run_closed_loop: unsupported controller");
+  CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
+  CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
+  CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
+  const Model plant = scale_link_masses(model, scenario.link_mass_scale);
+  Simulator simulator(plant, scenario.environment, params.simulator);
+  simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
+  Data data(model);
+  std::mt19937 rng(scenario.seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const int left_foot = model.frame_id("left_foot"), right_foot = model.frame_id("right_foot");
+  const int ns = static_cast<int>(model.contact_spheres.size());
+
+  RunResult result;
+  for (const auto& s : model.contact_spheres) result.sphere_names.push_back(s.name);
+  hlip::GaitClock clock;
+  std::optional<hlip::LegAnglesPair> previous_legs;
+  std::vector<double> controller_ms;
+  std::vector<bool> was_active(ns, false);
+  // touchdown bookkeeping per foot: which of heel/toe touched first after a flight phase
+  std::vector<int> heel_index(2, -1), toe_index(2, -1), hand_index;
+  for (int s = 0; s < ns; ++s) {
+    const std::string& n = model.contact_spheres[s].name;
+    const int side = n.rfind("left", 0) == 0 ? 0 : 1;
+    if (n.find("heel") != std::string::npos) heel_index[side] = s;
+    else if (n.find("toe") != std::string::npos) toe_index[side] = s;
+    else hand_index.push_back(s);
+  }
+  int heel_first = 0, toe_first = 0;
+  double vx_abs_error_sum = 0, vx_sq_error_sum = 0;
+  int hold_samples = 0;
+  double next_log = 0;
+  const Eigen::VectorXd q_start = simulator.q();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double dt = params.simulator.time_step;
+  const int steps = static_cast<int>(std::round(scenario.duration / dt));
+  double heading = 0.0;  // integrated commanded yaw
+
+  for (int i = 0; i < steps; ++i) {
+    const double t = simulator.time();
+    const hlip::HlipCommand command = scenario.command_at(t);
+    heading += command.wz * dt;
+    try {
+      // the controller's copy of the state, with estimation noise when asked (§13.6)
+      Eigen::VectorXd q_meas = simulator.q(), v_meas = simulator.v();
+      if (scenario.state_noise_std > 0) {
+        for (int k = 4; k < model.nq; ++k) q_meas[k] += scenario.state_noise_std * noise(rng);
+        for (int k = 0; k < model.nv; ++k) v_meas[k] += scenario.state_noise_std * noise(rng);
+      }
+      const auto tic = std::chrono::steady_clock::now();
+      forward_kinematics(model, data, q_meas, v_meas);
+      update_frame_placements(model, data);
+      center_of_mass(model, data, true);
+      const hlip::FootPose left{data.X_WF[left_foot].p, internal::yaw_of(data.X_WF[left_foot].R)};
+      const hlip::FootPose right{data.X_WF[right_foot].p, internal::yaw_of(data.X_WF[right_foot].R)};
+      clock = hlip::tick_gait_clock(clock, t, left, right, params.gait);
+      const hlip::MeasuredState measured{q_meas, v_meas, data.com, data.v_com};
+      const hlip::WholeBodyReference ref = hlip::make_whole_body_reference(
+          clock, measured, command, params.q_standing, params.reference, previous_legs);
+      previous_legs = ref.last_legs;
+      // knot 0 and its forward difference to knot 1 on the legs; arms at zero (§12)
+      Simulator::PdTarget target{simulator.q(), Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+      const double ref_dt = params.reference.options.dt;
+      for (int leg_q : {7, 16}) {
+        target.q_ref.segment<5>(leg_q) = ref.reference.q[0].segment<5>(leg_q);
+        target.v_ref.segment<5>(leg_q - 1) =
+            (ref.reference.q[1].segment<5>(leg_q) - ref.reference.q[0].segment<5>(leg_q)) / ref_dt;
+      }
+      for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
+      controller_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count());
+      simulator.step(scenario.push_force_at(t, model.nv), &target);
+    } catch (const std::exception& e) {
+      result.summary.fell = true;
+      result.summary.failure = e.what();
+      break;
+    }
+    const Eigen::VectorXd& q = simulator.q();
+    const Eigen::VectorXd& v = simulator.v();
+    if (q[6] < params.fall_height) {
+      result.summary.fell = true;
+      result.summary.failure = "torso origin below " + std::to_string(params.fall_height) + " m";
+      break;
+    }
+    // touchdowns: a foot with neither sphere in contact before, one or both now
+    const auto& contacts = simulator.contacts();
+    for (int side = 0; side < 2; ++side) {
+      const int h = heel_index[side], k = toe_index[side];
+      if (h < 0 || k < 0) continue;
+      const bool was_airborne = !was_active[h] && !was_active[k];
+      if (!was_airborne || !(contacts[h].active || contacts[k].active)) continue;
+      if (contacts[h].active && contacts[k].active) continue;  // flat landing: neither
+      const bool forward = command.vx > 0.05, backward = command.vx < -0.05;
+      if (forward) {
+        ++result.summary.forward_touchdowns;
+        if (contacts[h].active) ++heel_first;
+      } else if (backward) {
+        ++result.summary.backward_touchdowns;
+        if (contacts[k].active) ++toe_first;
+      }
+    }
+    for (int s : hand_index)
+      if (contacts[s].active) result.summary.hand_contact = true;
+    for (int s = 0; s < ns; ++s) was_active[s] = contacts[s].active;
+    // velocity tracking in the hold phase: base vx in the commanded heading frame
+    if (t >= scenario.hold_start && t < scenario.hold_end) {
+      const double vx_heading = std::cos(heading) * v[3] + std::sin(heading) * v[4];
+      const double err = vx_heading - command.vx;
+      vx_abs_error_sum += std::abs(err);
+      vx_sq_error_sum += err * err;
+      ++hold_samples;
+    }
+    if (t + 1e-12 >= next_log) {
+      LogRow row;
+      row.t = simulator.time();
+      row.q = q;
+      row.v = v;
+      row.tau = simulator.applied_force();
+      row.command = command;
+      for (const auto& c : contacts) row.contact_force_W.push_back(c.force_W);
+      row.controller_ms = controller_ms.back();
+      result.log.push_back(std::move(row));
+      next_log += params.log_period;
+      if (progress) progress(simulator.time());
+    }
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  RunSummary& s = result.summary;
+  s.duration_s = simulator.time();
+  s.distance_m = (simulator.q().segment<2>(4) - q_start.segment<2>(4)).norm();
+  if (hold_samples > 0) {
+    s.mean_abs_vx_error_hold = vx_abs_error_sum / hold_samples;
+    s.rms_vx_error_hold = std::sqrt(vx_sq_error_sum / hold_samples);
+  }
+  if (s.forward_touchdowns > 0) s.heel_first_fraction = double(heel_first) / s.forward_touchdowns;
+  if (s.backward_touchdowns > 0) s.toe_first_fraction = double(toe_first) / s.backward_touchdowns;
+  s.controller_ms_p50 = internal::percentile(controller_ms, 0.50);
+  s.controller_ms_p99 = internal::percentile(controller_ms, 0.99);
+  s.controller_ms_max = controller_ms.empty() ? 0.0 : *std::max_element(controller_ms.begin(), controller_ms.end());
+  s.real_time_factor = wall_s > 0 ? s.duration_s / wall_s : 0.0;
+  forward_kinematics(model, data, simulator.q());
+  const double yaw = internal::yaw_of(data.X_WB[1].R);
+  s.final_heading_error_deg = std::abs(std::remainder(yaw - heading, 2 * M_PI)) * 180.0 / M_PI;
+  return result;
+}
+
+}  // namespace cimpc::sim

@@ -1,0 +1,172 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cimpc/contact/environment.hpp"
+#include "cimpc/core/exceptions.hpp"
+#include "cimpc/hlip/hlip3d.hpp"
+#include "cimpc/multibody/model.hpp"
+
+namespace cimpc::sim {
+
+/// Command c_d = (vx, vy, wz, z0) at a time; between keyframes it is linear.
+struct CommandKeyframe {
+  double t = 0.0;             ///< [s]
+  hlip::HlipCommand command;  ///< vx [m/s], vy [m/s], wz [rad/s], z0 [m]
+};
+
+/// A horizontal push on the base: a world force through the torso origin.
+struct Push {
+  double start = 0.0;                                 ///< [s]
+  double duration = 0.0;                              ///< [s]
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  ///< [N]
+};
+
+/// One experiment: commands, disturbances, terrain and model errors, all seeded.
+struct Scenario {
+  std::string name;
+  double duration = 10.0;                 ///< [s]
+  std::vector<CommandKeyframe> commands;  ///< sorted by time, at least one
+  std::vector<Push> pushes;
+  Environment environment = Environment::flat_ground();
+  double link_mass_scale = 1.0;       ///< every body's mass and inertia times this
+  double state_noise_std = 0.0;       ///< std of the Gaussian noise on the controller's state copy
+  unsigned seed = 0;
+  /// interval in which velocity tracking is scored (the "hold" phase), [s]
+  double hold_start = 0.0, hold_end = 0.0;
+
+  /// Linear interpolation of the keyframes (held constant outside them).
+  hlip::HlipCommand command_at(double t) const {
+    if (commands.empty()) throw ConfigError("scenario '" + name + "': no command keyframes");
+    if (t <= commands.front().t) return commands.front().command;
+    for (std::size_t k = 1; k < commands.size(); ++k) {
+      if (t > commands[k].t) continue;
+      const auto& a = commands[k - 1];
+      const auto& b = commands[k];
+      const double s = (t - a.t) / std::max(1e-12, b.t - a.t);
+      hlip::HlipCommand c;
+      c.vx = a.command.vx + s * (b.command.vx - a.command.vx);
+      c.vy = a.command.vy + s * (b.command.vy - a.command.vy);
+      c.wz = a.command.wz + s * (b.command.wz - a.command.wz);
+      c.z0 = a.command.z0 + s * (b.command.z0 - a.command.z0);
+      return c;
+    }
+    return commands.back().command;
+  }
+
+  /// Generalized force of the pushes active at t (size nv; base linear rows 3..5).
+  Eigen::VectorXd push_force_at(double t, int nv) const {
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(nv);
+    for (const auto& p : pushes)
+      if (t >= p.start && t < p.start + p.duration) tau.segment<3>(3) += p.force_W;
+    return tau;
+  }
+
+  void validate() const {
+    if (!(duration > 0)) throw ConfigError("scenario '" + name + "': duration must be > 0");
+    if (commands.empty()) throw ConfigError("scenario '" + name + "': no command keyframes");
+    for (std::size_t k = 1; k < commands.size(); ++k)
+      if (commands[k].t < commands[k - 1].t)
+        throw ConfigError("scenario '" + name + "': command keyframes must be sorted in time");
+    if (!(link_mass_scale > 0)) throw ConfigError("scenario '" + name + "': link_mass_scale must be > 0");
+    if (!(state_noise_std >= 0)) throw ConfigError("scenario '" + name + "': state_noise_std must be >= 0");
+    environment.validate();
+  }
+};
+
+/// The model with every body's mass and rotational inertia scaled (link-mass error, §13.5).
+inline Model scale_link_masses(const Model& model, double scale) {
+  Model out = model;
+  for (int b = 1; b < out.nbodies; ++b) {
+    out.inertia[b].mass *= scale;
+    out.inertia[b].rotational *= scale;
+  }
+  return out;
+}
+
+namespace internal {
+inline CommandKeyframe keyframe(double t, double vx, double vy = 0.0, double wz = 0.0,
+                                double z0 = 0.62) {
+  CommandKeyframe k;
+  k.t = t;
+  k.command.vx = vx;
+  k.command.vy = vy;
+  k.command.wz = wz;
+  k.command.z0 = z0;
+  return k;
+}
+}  // namespace internal
+
+/// The scenarios of the walker (issue protocol; hlip-reference.md §13):
+///   stand    zero command for `duration`
+///   walk     stand 1 s, ramp vx to 0.5 m/s over 3 s, hold 6 s, ramp down over 4 s, stand
+///   backward the same profile at -0.3 m/s
+///   turn     0.3 m/s while turning at 20 deg/s for 10 s
+///   push     walking at 0.5 m/s, (50, -50, 0) N on the base for 0.2 s in the hold phase
+///   heights  walking at 0.3 m/s with z0 = 0.62 m, then z0 = 0.50 m
+///   terrain  the walk profile at 0.3 m/s over scattered low spheres
+inline Scenario make_scenario(const std::string& name) {
+  using internal::keyframe;
+  Scenario s;
+  s.name = name;
+  if (name == "stand") {
+    s.duration = 5.0;
+    s.commands = {keyframe(0.0, 0.0)};
+  } else if (name == "walk") {
+    s.duration = 16.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(4.0, 0.5), keyframe(10.0, 0.5),
+                  keyframe(14.0, 0.0)};
+    s.hold_start = 4.0;
+    s.hold_end = 10.0;
+  } else if (name == "backward") {
+    s.duration = 16.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(4.0, -0.3), keyframe(10.0, -0.3),
+                  keyframe(14.0, 0.0)};
+    s.hold_start = 4.0;
+    s.hold_end = 10.0;
+  } else if (name == "turn") {
+    const double wz = 20.0 * M_PI / 180.0;
+    s.duration = 13.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(3.0, 0.3), keyframe(3.0, 0.3, 0.0, wz),
+                  keyframe(13.0, 0.3, 0.0, wz)};
+    s.hold_start = 3.0;
+    s.hold_end = 13.0;
+  } else if (name == "push") {
+    s.duration = 12.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(4.0, 0.5), keyframe(12.0, 0.5)};
+    s.pushes = {Push{7.0, 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
+    s.hold_start = 4.0;
+    s.hold_end = 12.0;
+  } else if (name == "heights") {
+    s.duration = 14.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(3.0, 0.3), keyframe(6.0, 0.3),
+                  keyframe(8.0, 0.3, 0.0, 0.0, 0.50), keyframe(14.0, 0.3, 0.0, 0.0, 0.50)};
+    s.hold_start = 3.0;
+    s.hold_end = 14.0;
+  } else if (name == "terrain") {
+    s.duration = 14.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(3.0, 0.3), keyframe(14.0, 0.3)};
+    s.hold_start = 3.0;
+    s.hold_end = 14.0;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> along(0.5, 4.0), across(-0.4, 0.4), radius(0.05, 0.2);
+    for (int i = 0; i < 40; ++i) {
+      Sphere bump;
+      bump.radius = radius(rng);
+      // centres below the floor so that each bump rises 1-2 cm
+      bump.p_WO = Eigen::Vector3d(along(rng), across(rng), -bump.radius + 0.01 + 0.01 * (i % 2));
+      bump.name = "bump" + std::to_string(i);
+      s.environment.spheres.push_back(bump);
+    }
+  } else {
+    throw ConfigError("unknown scenario '" + name +
+                      "' (expected stand, walk, backward, turn, push, heights or terrain)");
+  }
+  return s;
+}
+
+}  // namespace cimpc::sim
