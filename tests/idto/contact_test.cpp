@@ -219,6 +219,13 @@ TEST_CASE("Achilles stands on flat ground with small base wrench (N = 25, dt = 0
     assembly += it.time_assembly_ms;
     factorization += it.time_factorization_ms;
   }
+  // MPC re-solve from the shifted warm start: no heap allocation with contact either
+  Eigen::internal::set_is_malloc_allowed(false);
+  opt.set_initial_state(solution.q[1], solution.v[1]);
+  opt.shift_warm_start();
+  opt.solve(solution, stats);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(stats.max_constraint_violation < 1e-3 * weight);
   const double n = stats.num_iterations;
   WARN("Achilles N=25: " << stats.num_iterations << " iterations, per iteration " << total / n
                          << " ms (derivatives " << derivatives / n << ", assembly "

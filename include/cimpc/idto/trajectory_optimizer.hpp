@@ -238,6 +238,7 @@ class TrajectoryOptimizerTpl {
   Matrix3X<Scalar> Jc_;
   Matrix3X<Scalar> dfJ_;
   VectorX<Scalar> tau_c_p_, tau_c_m_, q_c_pert_;
+  std::vector<char> active_dofs_;  // DoFs supporting a sphere in contact (derivative pass)
   int N_;
   int nq_;
   int nv_;

@@ -92,6 +92,7 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
   tau_c_p_ = VectorX<Scalar>::Zero(nv_);
   tau_c_m_ = tau_c_p_;
   q_c_pert_ = problem_.q_init;
+  active_dofs_.assign(static_cast<std::size_t>(nv_), 0);
 
   const int n = N_ + 1;
   q_.assign(n, problem_.q_init);
@@ -242,11 +243,17 @@ bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(const VectorX<Scalar>& q
   // §2: every robot sphere against every environment shape within the cutoff phi_max
   forward_kinematics(model_, contact_data_, q);
   bool any = false;
+  if (dtau_dv) std::fill(active_dofs_.begin(), active_dofs_.end(), char(0));
   for (int s = 0; s < nspheres_; ++s) {
     const ContactSphereTpl<Scalar>& sphere = model_.contact_spheres[s];
     const Vector3<Scalar> c = contact_data_.X_WB[sphere.body].act_point(sphere.p_BC);
     if (sphere_forces) sphere_forces[s].setZero();
     calc_signed_distances(environment_, c, sphere.radius, phi_max_, pairs_);
+    if (dtau_dv && !pairs_.empty()) {
+      // only the ancestors of the sphere's body move it (J_c is zero elsewhere)
+      for (int i = 0; i < nv_; ++i)
+        if (model_.is_ancestor_or_self(model_.body_of_v[i], sphere.body)) active_dofs_[i] = 1;
+    }
     for (const SignedDistanceTpl<Scalar>& pair : pairs_) {
       any = true;
       // J_c: translational Jacobian of B's material point at the contact point (§2.2)
@@ -279,6 +286,7 @@ void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(const VectorX<Scala
   if (!add_contact_forces(q, v, tau_c_p_, &Dv, nullptr)) return;  // no pair: zero partials
   const Scalar h = parameters_.finite_difference_step;
   for (int i = 0; i < nv_; ++i) {
+    if (!active_dofs_[i]) continue;  // the contact term does not depend on this DoF
     dv_tmp_.setZero();
     dv_tmp_[i] = h;
     integrate(model_, q, dv_tmp_, q_c_pert_);
