@@ -229,3 +229,54 @@ TEST_CASE("free box MPC solves with constraints do not allocate", "[idto][no_mal
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(stats.num_iterations == 3);
 }
+
+TEST_CASE("Armijo line search decreases the cost at every iteration", "[idto][solve]") {
+  const Model model = damped_pendulum(0.25);
+  idto::SolverParameters params;
+  params.method = idto::SolverMethod::kLinesearch;
+  params.max_iterations = 30;
+  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(), params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  REQUIRE(stats.num_iterations >= 2);
+  for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
+    CHECK(stats.iterations[k].accepted);
+    CHECK(stats.iterations[k + 1].cost < stats.iterations[k].cost);
+  }
+  CHECK(std::abs(solution.q.back()[0] - 3.1415) < 0.1);
+}
+
+TEST_CASE("convergence checks stop the solve with status kConverged", "[idto][solve]") {
+  const Model model = damped_pendulum(0.25);
+  idto::SolverParameters params;
+  params.max_iterations = 200;
+  params.check_convergence = true;
+  params.cost_reduction_rel_tol = 1e-5;  // as the reference's pendulum tests
+  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(), params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  CHECK(opt.solve(solution, stats) == idto::ExitStatus::kConverged);
+  CHECK(stats.num_iterations < 200);
+  CHECK(std::string(idto::to_string(stats.status)) == "converged");
+}
+
+TEST_CASE("scaling changes neither the cost landscape nor the Gauss-Newton point", "[idto][solve]") {
+  // with a huge radius the dogleg takes the full Gauss-Newton step, scaled or not (§6)
+  const Model model = build_free_box<double>();
+  const idto::ProblemDefinition p = box_problem(model, 6, 0.05);
+  idto::SolverParameters scaled, unscaled;
+  scaled.max_iterations = unscaled.max_iterations = 1;
+  scaled.trust_region_initial = unscaled.trust_region_initial = 1e4;
+  unscaled.scaling = false;
+  idto::TrajectoryOptimizer a(model, p, scaled), b(model, p, unscaled);
+  idto::Solution sa, sb;
+  idto::SolverStats ta, tb;
+  a.solve(sa, ta);
+  b.solve(sb, tb);
+  REQUIRE(ta.iterations.size() == 1);
+  CHECK(ta.iterations[0].step_norm == Approx(tb.iterations[0].step_norm).epsilon(1e-8));
+  CHECK(ta.iterations[0].trust_ratio == Approx(tb.iterations[0].trust_ratio).epsilon(1e-8));
+  for (int t = 0; t <= p.num_steps; ++t)
+    CHECK((sa.q[t] - sb.q[t]).cwiseAbs().maxCoeff() < 1e-9);
+}
