@@ -40,12 +40,19 @@ void forward_pass(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data, ConstRef
         break;
     }
     if (v_int == nullptr) continue;
-    const int nvj = model.nv_joint[b];
-    const Vector6<Scalar> Sv = data.J.middleCols(iv, nvj) * v_int->segment(iv, nvj);
+    // fixed-size products: one column for 1-dof joints, six for the free joint
+    const bool free_joint = type == JointType::kFree;
+    const Vector6<Scalar> Sv = free_joint
+                                   ? Vector6<Scalar>(data.J.template middleCols<6>(iv) *
+                                                     v_int->template segment<6>(iv))
+                                   : Vector6<Scalar>(data.J.col(iv) * (*v_int)[iv]);
     data.V[b] = data.V[p] + Sv;
     if (a_int == nullptr) continue;
-    data.A[b] = data.A[p] + data.J.middleCols(iv, nvj) * a_int->segment(iv, nvj) +
-                motion_cross<Scalar>(data.V[b], Sv);
+    data.A[b] = data.A[p] + motion_cross<Scalar>(data.V[b], Sv);
+    if (free_joint)
+      data.A[b].noalias() += data.J.template middleCols<6>(iv) * a_int->template segment<6>(iv);
+    else
+      data.A[b] += data.J.col(iv) * (*a_int)[iv];
   }
 }
 

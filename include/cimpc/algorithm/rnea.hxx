@@ -17,8 +17,12 @@ void rnea_body_forces_and_backward(const ModelTpl<Scalar>& model, DataTpl<Scalar
     if (f_ext_W != nullptr) data.F[b] -= (*f_ext_W)[b];
   }
   for (int b = model.nbodies - 1; b > 0; --b) {
-    const int iv = model.idx_v[b], nvj = model.nv_joint[b];
-    data.tau_int.segment(iv, nvj).noalias() = data.J.middleCols(iv, nvj).transpose() * data.F[b];
+    const int iv = model.idx_v[b];
+    if (model.nv_joint[b] == 6)
+      data.tau_int.template segment<6>(iv).noalias() =
+          data.J.template middleCols<6>(iv).transpose() * data.F[b];
+    else
+      data.tau_int[iv] = data.J.col(iv).dot(data.F[b]);
     if (model.parent[b] > 0) data.F[model.parent[b]] += data.F[b];
   }
 }
