@@ -280,3 +280,33 @@ TEST_CASE("scaling changes neither the cost landscape nor the Gauss-Newton point
   for (int t = 0; t <= p.num_steps; ++t)
     CHECK((sa.q[t] - sb.q[t]).cwiseAbs().maxCoeff() < 1e-9);
 }
+
+TEST_CASE("the plan is interpolated between knots without allocation", "[idto][mpc]") {
+  const Model model = build_free_box<double>();
+  const idto::ProblemDefinition p = box_problem(model, 10, 0.05);
+  idto::SolverParameters params;
+  params.max_iterations = 5;
+  idto::TrajectoryOptimizer opt(model, p, params);
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(solution, stats);
+  Eigen::VectorXd q(7), v(6), tau(6);
+  Eigen::internal::set_is_malloc_allowed(false);
+  idto::interpolate_solution(model, solution, 0.05, 3 * 0.05, q, v, tau);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK((q - solution.q[3]).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((v - solution.v[3]).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - solution.tau[3]).cwiseAbs().maxCoeff() == 0.0);
+  // halfway between knots 3 and 4: half the tangent-space step, mean velocity, tau_3
+  idto::interpolate_solution(model, solution, 0.05, 3.5 * 0.05, q, v, tau);
+  const Eigen::VectorXd half = 0.5 * difference(model, solution.q[3], solution.q[4]);
+  CHECK((difference(model, solution.q[3], q) - half).norm() < 1e-12);
+  CHECK((v - 0.5 * (solution.v[3] + solution.v[4])).norm() < 1e-12);
+  CHECK((tau - solution.tau[3]).norm() == 0.0);
+  // clamped at the ends
+  idto::interpolate_solution(model, solution, 0.05, 10.0, q, v, tau);
+  CHECK((q - solution.q.back()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - solution.tau.back()).norm() == 0.0);
+  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, 0.05, 0.0, v, v, tau),
+                  DimensionError);
+}

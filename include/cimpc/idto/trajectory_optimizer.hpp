@@ -1,6 +1,8 @@
 #pragma once
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -284,6 +286,34 @@ using TrajectoryOptimizer = TrajectoryOptimizerTpl<double>;
 using Solution = SolutionTpl<double>;
 using SolverStats = SolverStatsTpl<double>;
 using IterationStats = IterationStatsTpl<double>;
+
+/// The plan at time `time` in [0, N dt] (clamped), for a low-level controller between
+/// replans: q(s) = q_k ⊕ (lambda (q_{k+1} ⊖ q_k)), v linear between knots, tau piecewise
+/// constant (tau_k acts over [k, k+1], §1.4). Does not allocate.
+/// @param q_out size nq; v_out, tau_out size nv
+template <typename Scalar>
+void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scalar>& solution,
+                          const Scalar& time_step, const Scalar& time, RefVectorX<Scalar> q_out,
+                          RefVectorX<Scalar> v_out, RefVectorX<Scalar> tau_out) {
+  using std::floor;
+  const int N = static_cast<int>(solution.tau.size());
+  CIMPC_CHECK(N >= 1 && static_cast<int>(solution.q.size()) == N + 1 &&
+                  static_cast<int>(solution.v.size()) == N + 1,
+              "interpolate_solution: the solution is empty or inconsistent");
+  CIMPC_CHECK(time_step > Scalar(0), "interpolate_solution: time_step must be > 0");
+  CIMPC_CHECK_SIZE(q_out.size(), model.nq, "q_out");
+  CIMPC_CHECK_SIZE(v_out.size(), model.nv, "v_out");
+  CIMPC_CHECK_SIZE(tau_out.size(), model.nv, "tau_out");
+  const Scalar s = std::clamp(time / time_step, Scalar(0), Scalar(N));
+  const int k = std::min(static_cast<int>(floor(s)), N - 1);
+  const Scalar lambda = s - Scalar(k);
+  // tau_out is the tangent-space scratch before it receives tau_k
+  difference(model, solution.q[k], solution.q[k + 1], tau_out);
+  tau_out *= lambda;
+  integrate(model, solution.q[k], tau_out, q_out);
+  v_out = (Scalar(1) - lambda) * solution.v[k] + lambda * solution.v[k + 1];
+  tau_out = solution.tau[k];
+}
 
 /// Text of an exit status ("converged", "max_iterations", ...).
 inline const char* to_string(ExitStatus status) {
