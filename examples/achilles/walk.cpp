@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("--scenario", scenario_name, "stand|walk|backward|turn|push|heights|terrain")
       ->capture_default_str();
-  app.add_option("--controller", controller_name, "hlip (proposed and mpc: not in this version)")
+  app.add_option("--controller", controller_name, "hlip, proposed (HLIP + CI-MPC) or mpc (CI-MPC only)")
       ->capture_default_str();
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)");
   app.add_option("--seed", seed, "seed of the scenario's random draws")->capture_default_str();
@@ -39,9 +39,12 @@ int main(int argc, char** argv) {
     const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
     const cimpc::sim::WalkerParameters params = cimpc::sim::WalkerParameters::paper_defaults();
     std::filesystem::create_directories(out_dir);
+    int last_percent = -1;
     auto progress = [&](double t) {
       if (quiet) return;
       const int percent = static_cast<int>(100.0 * t / scenario.duration);
+      if (percent == last_percent) return;  // one update per percent
+      last_percent = percent;
       std::fprintf(stderr, "\r%s/%s: t = %6.2f s of %.1f s (%3d%%)", scenario_name.c_str(),
                    controller_name.c_str(), t, scenario.duration, percent);
     };

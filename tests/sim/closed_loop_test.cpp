@@ -59,10 +59,25 @@ TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[c
   CHECK(svg.str().find("<rect x=") != std::string::npos);  // some contact bars were drawn
 }
 
+TEST_CASE("closed loop: Achilles stands under the HLIP-guided CI-MPC", "[closed_loop][achilles][mpc]") {
+  const Model model = achilles();
+  sim::Scenario scenario = sim::make_scenario("stand");
+  scenario.duration = 0.5;
+  const sim::RunResult run = sim::run_closed_loop(model, scenario, sim::ControllerKind::kProposed,
+                                                  sim::WalkerParameters::paper_defaults());
+  CHECK_FALSE(run.summary.fell);
+  CHECK(run.summary.failure.empty());
+  CHECK(run.summary.duration_s == Approx(0.5).margin(2e-3));
+  CHECK(run.log.back().q[6] > 0.85);
+  // the MPC feed-forward carries most of the joint torque: the knees are loaded
+  CHECK(std::abs(run.log.back().tau[9]) > 1.0);
+}
+
 TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed_loop][errors]") {
   CHECK_THROWS_WITH(sim::make_scenario("moonwalk"), Catch::Contains("unknown scenario 'moonwalk'"));
   CHECK_THROWS_WITH(sim::parse_controller("pid"), Catch::Contains("unknown controller 'pid'"));
-  CHECK_THROWS_WITH(sim::parse_controller("proposed"), Catch::Contains("not have yet"));
+  CHECK(sim::parse_controller("proposed") == sim::ControllerKind::kProposed);
+  CHECK(sim::parse_controller("mpc") == sim::ControllerKind::kMpc);
   sim::Scenario s = sim::make_scenario("walk");
   CHECK(s.command_at(0.5).vx == 0.0);
   CHECK(s.command_at(2.5).vx == Approx(0.25));

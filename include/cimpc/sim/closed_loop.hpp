@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
@@ -12,6 +13,7 @@
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/algorithm/jacobian.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
+#include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/sim/scenario.hpp"
 #include "cimpc/sim/simulator.hpp"
 
@@ -19,17 +21,69 @@ namespace cimpc::sim {
 
 /// Which controller closes the loop (hlip-reference.md §12).
 enum class ControllerKind {
-  kHlip,  ///< HLIP-only baseline: the reference of knot 0 tracked by joint PD, no feed-forward
+  kHlip,      ///< HLIP-only baseline: the reference of knot 0 tracked by joint PD, no feed-forward
+  kProposed,  ///< HLIP reference blended with standing, tracked by the CI-MPC (IDTO) at 50 Hz
+  kMpc,       ///< CI-MPC only: the standing reference with the base moving at the command
 };
 
 inline ControllerKind parse_controller(const std::string& name) {
   if (name == "hlip") return ControllerKind::kHlip;
-  if (name == "proposed" || name == "mpc")
-    throw ConfigError("controller '" + name +
-                      "' needs the contact-implicit MPC loop, which this version does not have yet; "
-                      "use --controller hlip");
+  if (name == "proposed") return ControllerKind::kProposed;
+  if (name == "mpc") return ControllerKind::kMpc;
   throw ConfigError("unknown controller '" + name + "' (expected hlip, proposed or mpc)");
 }
+
+/// The CI-MPC set-up of hlip-reference.md §10 (weights of the paper's Table III).
+struct MpcParameters {
+  int num_steps = 25;            ///< N (the issue's and the paper table's value; as coded 20)
+  double time_step = 0.05;       ///< [s]
+  int iterations = 3;            ///< per solve
+  double replan_period = 0.02;   ///< [s] of simulated time (50 Hz)
+  idto::SolverParameters solver;
+  Eigen::VectorXd Qq, Qv, R, Qf_q, Qf_v;  ///< size nv each
+
+  static MpcParameters paper_defaults() {
+    MpcParameters m;
+    m.solver.max_iterations = m.iterations;
+    m.solver.trust_region_initial = 10.0;
+    m.solver.trust_region_max = 1e5;
+    m.solver.scaling = true;
+    m.solver.equality_constraints = false;  // base forces are only penalized (R = 100)
+    m.solver.contact.stiffness = 2000.0;
+    m.solver.contact.smoothing = 0.008;
+    m.solver.contact.dissipation_velocity = 0.1;
+    m.solver.contact.friction_coefficient = 0.5;
+    m.solver.contact.stiction_velocity = 0.5;
+    m.Qq = Eigen::VectorXd::Zero(24);
+    m.Qv = Eigen::VectorXd::Zero(24);
+    m.R = Eigen::VectorXd::Zero(24);
+    // base: the quaternion weight 4 acts on the rotation vector as 4 / 4 (|dQ|^2 = |theta|^2 / 4)
+    m.Qq.head<3>().setConstant(1.0);
+    m.Qv.head<3>().setConstant(0.4);
+    m.Qq.segment<3>(3).setConstant(1.0);
+    m.Qv.segment<3>(3).setConstant(0.1);
+    m.R.head<6>().setConstant(100.0);
+    const double leg_q[5] = {0.4, 0.4, 0.4, 0.3, 0.8}, leg_v[5] = {0.03, 0.03, 0.03, 0.03, 0.08};
+    const double leg_r[5] = {0.001, 0.001, 0.001, 0.001, 0.0005};
+    const double arm_q[4] = {0.1, 0.1, 0.01, 0.01}, arm_v[4] = {0.01, 0.01, 0.001, 0.003};
+    for (int side = 0; side < 2; ++side) {
+      const int leg = 6 + 9 * side;
+      for (int j = 0; j < 5; ++j) {
+        m.Qq[leg + j] = leg_q[j];
+        m.Qv[leg + j] = leg_v[j];
+        m.R[leg + j] = leg_r[j];
+      }
+      for (int j = 0; j < 4; ++j) {
+        m.Qq[leg + 5 + j] = arm_q[j];
+        m.Qv[leg + 5 + j] = arm_v[j];
+        m.R[leg + 5 + j] = 0.005;
+      }
+    }
+    m.Qf_q = 10.0 * m.Qq;
+    m.Qf_v = 10.0 * m.Qv;
+    return m;
+  }
+};
 
 /// Settings of the closed loop on Achilles (defaults: paper-config.yaml, written here).
 struct WalkerParameters {
@@ -39,6 +93,7 @@ struct WalkerParameters {
   Eigen::VectorXd q_standing;  ///< q0, size 25
   hlip::ReferenceGeneratorParameters reference;
   hlip::GaitParameters gait;
+  MpcParameters mpc = MpcParameters::paper_defaults();
   double fall_height = 0.1;       ///< [m] the run is a fall when the torso origin goes below
   double log_period = 0.01;       ///< [s] between log rows
 
@@ -78,7 +133,7 @@ struct LogRow {
   Eigen::VectorXd q, v, tau;
   hlip::HlipCommand command;
   std::vector<Eigen::Vector3d> contact_force_W;  ///< per model contact sphere
-  double controller_ms = 0;                       ///< time of the controller call
+  double controller_ms = 0;                       ///< time of the last replan
 };
 
 /// What summary.json reports.
@@ -126,7 +181,6 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
                                  ControllerKind controller, const WalkerParameters& params,
                                  const std::function<void(double)>& progress = nullptr) {
   scenario.validate();
-  CIMPC_CHECK(controller == ControllerKind::kHlip, "run_closed_loop: unsupported controller");
   CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
   CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
   CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
@@ -164,6 +218,59 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   const int steps = static_cast<int>(std::round(scenario.duration / dt));
   double heading = 0.0;  // integrated commanded yaw
 
+  // CI-MPC state (controllers proposed and mpc)
+  hlip::ReferenceGeneratorParameters mpc_reference = params.reference;
+  mpc_reference.options = hlip::ReferenceOptions();
+  mpc_reference.options.num_intervals = params.mpc.num_steps;
+  mpc_reference.options.dt = params.mpc.time_step;
+  if (controller == ControllerKind::kMpc) mpc_reference.options.alpha_override = 0.0;
+  Eigen::VectorXd hlip_q0 = params.q_standing, hlip_q1 = params.q_standing;
+  Eigen::VectorXd plan_q(model.nq), plan_v(model.nv), plan_tau(model.nv);
+  double next_replan = 0.0, t_solve = 0.0;
+  std::unique_ptr<idto::TrajectoryOptimizer> optimizer;
+  idto::Solution mpc_solution;
+  idto::SolverStats mpc_stats;
+  const Model mpc_model = model;  // the MPC's model never sees mass errors or terrain
+  auto solve_mpc = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       const std::vector<Eigen::VectorXd>& q_nom,
+                       const std::vector<Eigen::VectorXd>& v_nom, double now) {
+    const int N = params.mpc.num_steps;
+    std::vector<Eigen::VectorXd> guess(N + 1);
+    if (!optimizer) {
+      idto::ProblemDefinition problem;
+      problem.num_steps = N;
+      problem.time_step = params.mpc.time_step;
+      problem.q_init = q;
+      problem.v_init = v;
+      problem.q_nom = q_nom;
+      problem.v_nom = v_nom;
+      problem.Qq = params.mpc.Qq;
+      problem.Qv = params.mpc.Qv;
+      problem.R = params.mpc.R;
+      problem.Qf_q = params.mpc.Qf_q;
+      problem.Qf_v = params.mpc.Qf_v;
+      idto::SolverParameters solver = params.mpc.solver;
+      solver.max_iterations = params.mpc.iterations;
+      optimizer = std::make_unique<idto::TrajectoryOptimizer>(mpc_model, Environment::flat_ground(),
+                                                              problem, solver);
+      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
+    } else {
+      optimizer->set_initial_state(q, v);
+      optimizer->set_nominal(q_nom, v_nom);
+      // warm start: the previous plan at (now - its solve time) + k dt
+      Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
+      for (int k = 0; k <= N; ++k) {
+        guess[k].resize(model.nq);
+        idto::interpolate_solution(model, mpc_solution, params.mpc.time_step,
+                                   now - t_solve + k * params.mpc.time_step, guess[k], v_tmp, tau_tmp);
+      }
+    }
+    guess[0] = q;
+    optimizer->set_initial_guess(guess);
+    optimizer->solve(mpc_solution, mpc_stats);
+    t_solve = now;
+  };
+
   for (int i = 0; i < steps; ++i) {
     const double t = simulator.time();
     const hlip::HlipCommand command = scenario.command_at(t);
@@ -176,28 +283,51 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
         for (int k = 0; k < model.nv; ++k) v_meas[k] += scenario.state_noise_std * noise(rng);
       }
       const auto tic = std::chrono::steady_clock::now();
-      forward_kinematics(model, data, q_meas, v_meas);
-      update_frame_placements(model, data);
-      center_of_mass(model, data, true);
-      const hlip::FootPose left{data.X_WF[left_foot].p, internal::yaw_of(data.X_WF[left_foot].R)};
-      const hlip::FootPose right{data.X_WF[right_foot].p, internal::yaw_of(data.X_WF[right_foot].R)};
-      clock = hlip::tick_gait_clock(clock, t, left, right, params.gait);
-      const hlip::MeasuredState measured{q_meas, v_meas, data.com, data.v_com};
-      const hlip::WholeBodyReference ref = hlip::make_whole_body_reference(
-          clock, measured, command, params.q_standing, params.reference, previous_legs);
-      previous_legs = ref.last_legs;
-      // knot 0 and its forward difference to knot 1 on the legs; arms at zero (§12)
       Simulator::PdTarget target{simulator.q(), Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
-      const double ref_dt = params.reference.options.dt;
-      for (int leg_q : {7, 16}) {
-        target.q_ref.segment<5>(leg_q) = ref.reference.q[0].segment<5>(leg_q);
-        target.v_ref.segment<5>(leg_q - 1) =
-            (ref.reference.q[1].segment<5>(leg_q) - ref.reference.q[0].segment<5>(leg_q)) / ref_dt;
+      Eigen::VectorXd tau_applied = scenario.push_force_at(t, model.nv);
+      const bool replan = controller == ControllerKind::kHlip || t + 1e-9 >= next_replan;
+      if (replan) {
+        forward_kinematics(model, data, q_meas, v_meas);
+        update_frame_placements(model, data);
+        center_of_mass(model, data, true);
+        const hlip::FootPose left{data.X_WF[left_foot].p, internal::yaw_of(data.X_WF[left_foot].R)};
+        const hlip::FootPose right{data.X_WF[right_foot].p, internal::yaw_of(data.X_WF[right_foot].R)};
+        clock = hlip::tick_gait_clock(clock, t, left, right, params.gait);
+        const hlip::MeasuredState measured{q_meas, v_meas, data.com, data.v_com};
+        const hlip::WholeBodyReference ref = hlip::make_whole_body_reference(
+            clock, measured, command, params.q_standing,
+            controller == ControllerKind::kHlip ? params.reference : mpc_reference, previous_legs);
+        previous_legs = ref.last_legs;
+        if (controller == ControllerKind::kHlip) {
+          hlip_q0 = ref.reference.q[0];
+          hlip_q1 = ref.reference.q[1];
+        } else {
+          solve_mpc(q_meas, v_meas, ref.reference.q, ref.reference.v, t);
+          next_replan += params.mpc.replan_period;
+        }
       }
-      for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
-      controller_ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count());
-      simulator.step(scenario.push_force_at(t, model.nv), &target);
+      if (controller == ControllerKind::kHlip) {
+        // knot 0 and its forward difference to knot 1 on the legs; arms at zero (§12)
+        const double ref_dt = params.reference.options.dt;
+        for (int leg_q : {7, 16}) {
+          target.q_ref.segment<5>(leg_q) = hlip_q0.segment<5>(leg_q);
+          target.v_ref.segment<5>(leg_q - 1) =
+              (hlip_q1.segment<5>(leg_q) - hlip_q0.segment<5>(leg_q)) / ref_dt;
+        }
+        for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
+      } else {
+        // the plan at this time: joints tracked by PD with tau* as feed-forward (§11.1)
+        idto::interpolate_solution(model, mpc_solution, params.mpc.time_step, t - t_solve,
+                                   plan_q, plan_v, plan_tau);
+        target.q_ref.tail(model.nq - 7) = plan_q.tail(model.nq - 7);
+        target.v_ref.tail(model.nv - 6) = plan_v.tail(model.nv - 6);
+        tau_applied.tail(model.nv - 6) += plan_tau.tail(model.nv - 6);
+      }
+      // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report
+      if (replan)
+        controller_ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count());
+      simulator.step(tau_applied, &target);
     } catch (const std::exception& e) {
       result.summary.fell = true;
       result.summary.failure = e.what();
