@@ -112,6 +112,11 @@ function(cimpc_set_warnings target)
     set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_compile_options(${target} PRIVATE ${_san})
     target_link_options(${target} PRIVATE ${_san})
+    # GCC 12's flow analysis misfires on sanitizer-instrumented libstdc++ code (std::function
+    # inside std::regex in Catch2's main): a false -Wmaybe-uninitialized, not ours to fix
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
   if(CIMPC_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
