@@ -15,7 +15,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Achilles humanoid walking in the built-in simulator"};
-  std::string scenario_name = "walk", controller_name = "hlip", out_dir = "achilles_out";
+  std::string scenario_name = "walk", controller_name = "proposed", out_dir = "achilles_out";
   std::string urdf = CIMPC_ACHILLES_URDF;
   double duration = -1;
   unsigned seed = 0;
