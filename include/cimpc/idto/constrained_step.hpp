@@ -211,7 +211,7 @@ class ConstrainedStepTpl {
       const int num_constraints = m_ * nc_;
       H_inv_Jt_.resize(n_ * bs_, num_constraints);
       schur_.resize(num_constraints, num_constraints);
-      schur_llt_ = Eigen::LLT<MatrixX<Scalar>>(num_constraints);
+      schur_llt_.compute(MatrixX<Scalar>::Identity(num_constraints, num_constraints));  // defined info()
     }
   }
 

@@ -305,7 +305,7 @@ class SparseConstrainedStep {
     const BandedConstraintJacobian shape(m_, nc_, n_, bs_);  // validates the sizes
     H_inv_Jt_.resize(n_ * bs_, m_ * nc_);
     schur_.resize(m_ * nc_, m_ * nc_);
-    schur_llt_ = Eigen::LLT<Eigen::MatrixXd>(m_ * nc_);
+    schur_llt_.compute(Eigen::MatrixXd::Identity(m_ * nc_, m_ * nc_));  // sizes it with a defined info()
     Jw_.resize(m_ * nc_);
   }
 

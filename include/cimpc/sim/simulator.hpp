@@ -71,7 +71,7 @@ struct SphereContact {
 class Simulator {
  public:
   Simulator(const Model& model, const Environment& environment, const SimulatorParameters& params)
-      : model_(model), env_(environment), params_(params), data_(model_) {
+      : model_(model), env_(environment), params_(params), data_(model_), llt_(model.nv) {
     params_.validate();
     env_.validate();
     const int nv = model_.nv;
@@ -95,7 +95,6 @@ class Simulator {
     q_error_.resize(nv);
     v_ref_.resize(nv);
     M_tilde_.resize(nv, nv);
-    llt_ = Eigen::LLT<Eigen::MatrixXd>(nv);
     v_free_.resize(nv);
     rhs_.resize(nv);
   }
