@@ -10,19 +10,10 @@ using namespace cimpc;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-namespace {
-
-std::vector<Model> models_with_achilles() {
-  std::vector<Model> models = test::sample_models();
-  models.push_back(io::load_urdf(test::achilles_urdf_path()));
-  return models;
-}
-
-}  // namespace
 
 TEST_CASE("crba: M is symmetric positive definite and rnea = M a + nle", "[crba][rnea]") {
   std::mt19937 rng(1);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     for (int trial = 0; trial < 5; ++trial) {
       const auto s = test::random_state(model, rng);
@@ -38,7 +29,7 @@ TEST_CASE("crba: M is symmetric positive definite and rnea = M a + nle", "[crba]
 
 TEST_CASE("aba inverts rnea and rnea inverts aba", "[aba][rnea]") {
   std::mt19937 rng(2);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     for (int trial = 0; trial < 5; ++trial) {
       const auto s = test::random_state(model, rng);
@@ -52,7 +43,7 @@ TEST_CASE("aba inverts rnea and rnea inverts aba", "[aba][rnea]") {
 
 TEST_CASE("generalized gravity is the gradient of the potential energy", "[rnea]") {
   std::mt19937 rng(3);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     const VectorXd g = generalized_gravity(model, data, s.q);
@@ -66,7 +57,7 @@ TEST_CASE("generalized gravity is the gradient of the potential energy", "[rnea]
 
 TEST_CASE("power balance: dE/dt = v^T tau along the forward dynamics", "[aba][energy]") {
   std::mt19937 rng(4);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     const VectorXd tau = s.a;  // arbitrary applied generalized force
@@ -88,7 +79,7 @@ TEST_CASE("power balance: dE/dt = v^T tau along the forward dynamics", "[aba][en
 
 TEST_CASE("rnea with external forces subtracts J^T f", "[rnea]") {
   std::mt19937 rng(5);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     const int body = model.nbodies - 1;
@@ -110,7 +101,7 @@ TEST_CASE("rnea with external forces subtracts J^T f", "[rnea]") {
 
 TEST_CASE("rnea derivatives match central finite differences", "[rnea_derivatives]") {
   std::mt19937 rng(6);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     for (int trial = 0; trial < 3; ++trial) {
       const auto s = test::random_state(model, rng);
@@ -134,7 +125,7 @@ TEST_CASE("rnea derivatives match central finite differences", "[rnea_derivative
 
 TEST_CASE("aba derivatives match central finite differences", "[aba_derivatives]") {
   std::mt19937 rng(7);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     const VectorXd tau = s.a * 5.0;

@@ -10,17 +10,10 @@ using namespace cimpc;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-namespace {
-std::vector<Model> models_with_achilles() {
-  std::vector<Model> models = test::sample_models();
-  models.push_back(io::load_urdf(test::achilles_urdf_path()));
-  return models;
-}
-}  // namespace
 
 TEST_CASE("frame jacobians match finite differences of forward kinematics", "[jacobian]") {
   std::mt19937 rng(11);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     forward_kinematics(model, data, s.q, s.v);
@@ -62,7 +55,7 @@ TEST_CASE("frame jacobians match finite differences of forward kinematics", "[ja
 
 TEST_CASE("classical frame acceleration is the time derivative of the frame velocity", "[jacobian]") {
   std::mt19937 rng(12);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     const int frame_id = static_cast<int>(model.frames.size()) - 1;
@@ -82,7 +75,7 @@ TEST_CASE("classical frame acceleration is the time derivative of the frame velo
 
 TEST_CASE("centre of mass, its jacobian and the centroidal momentum", "[com]") {
   std::mt19937 rng(13);
-  for (const Model& model : models_with_achilles()) {
+  for (const Model& model : test::sample_models_with_achilles()) {
     Data data(model);
     const auto s = test::random_state(model, rng);
     forward_kinematics(model, data, s.q, s.v);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cimpc/cimpc.hpp"
+#include "cimpc/io/urdf.hpp"
 
 namespace cimpc::test {
 
@@ -19,6 +20,13 @@ inline std::vector<Model> sample_models() {
   return {build_pendulum<double>(), build_double_pendulum<double>(), build_free_box<double>(),
           build_random_tree<double>(7, false, 11), build_random_tree<double>(9, true, 5),
           build_random_tree<double>(14, true, 23)};
+}
+
+/// The sample models plus Achilles from the project's URDF.
+inline std::vector<Model> sample_models_with_achilles() {
+  std::vector<Model> models = sample_models();
+  models.push_back(io::load_urdf(achilles_urdf_path()));
+  return models;
 }
 
 /// Random state (q on the manifold, v and a in [-1, 1]) from a fixed-seed generator.
