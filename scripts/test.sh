@@ -23,11 +23,14 @@ if [[ "$sanitize" == 1 ]]; then
   build_dir="${CIMPC_BUILD_DIR:-build-asan}"
   config_args=(
     -DCMAKE_BUILD_TYPE=Debug
-    "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1"
+    # -g1: line tables are enough for sanitizer reports and cost far less than -g here.
+    "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1"
     -DCIMPC_SANITIZE=ON
     -DCIMPC_TEST_PACKAGING=OFF
-    # Benchmarks are not run here; building them under the sanitizers only costs time.
+    # Benchmarks and examples are built and run by the main job; under the sanitizers they
+    # would only cost build time (the CI budget is 30 minutes on 2 cores).
     -DCIMPC_BUILD_BENCHMARKS=OFF
+    -DCIMPC_BUILD_EXAMPLES=OFF
   )
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
@@ -40,13 +43,14 @@ else
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1"
     -DCIMPC_SANITIZE=OFF
     -DCIMPC_TEST_PACKAGING=ON
+    -DCIMPC_BUILD_EXAMPLES=ON
   )
 fi
 
 start=$SECONDS
 echo "test.sh: configure $build_dir (CIMPC_WERROR=$werror, sanitize=$sanitize)"
 cmake -S . -B "$build_dir" -DCIMPC_WERROR="$werror" -DCIMPC_BUILD_TESTS=ON \
-  -DCIMPC_BUILD_EXAMPLES=ON "${config_args[@]}"
+  "${config_args[@]}"
 
 echo "test.sh: build $build_dir with $jobs jobs"
 cmake --build "$build_dir" -j "$jobs"
