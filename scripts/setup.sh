@@ -8,11 +8,15 @@ required=(
   libeigen3-dev libtinyxml2-dev libyaml-cpp-dev libsuitesparse-dev libmujoco-dev
   catch2 libbenchmark-dev libcli11-dev
 )
-# Optional: command -> package. Used by the HTML replay test; a failure only warns.
+# Optional: command -> package. Used by the HTML replay (node, npm: its three.js bundle) and its
+# test (chromium); a failure only warns.
 optional_commands=(chromium node npm)
 optional_packages=(chromium nodejs npm)
 # An optional install is attempted once per machine, not on every run.
 optional_stamp="/var/tmp/cimpc-setup-optional-tried"
+# The three.js bundle of replay.html (npm ci of tools/replay, skipped when up to date; warns and
+# goes on without node/npm or the npm registry).
+replay_bundle() { bash "$(dirname "${BASH_SOURCE[0]}")/../tools/replay/build.sh"; }
 
 if [[ "$(id -u)" -eq 0 ]]; then
   sudo_cmd=()
@@ -46,6 +50,7 @@ fi
 
 if [[ ${#missing[@]} -eq 0 && ${#missing_optional[@]} -eq 0 ]]; then
   echo "setup.sh: all required packages are installed"
+  replay_bundle
   exit 0
 fi
 
@@ -68,4 +73,5 @@ done
 if [[ ${#missing_optional[@]} -gt 0 ]]; then
   "${sudo_cmd[@]}" touch "$optional_stamp" 2>/dev/null || true
 fi
+replay_bundle
 echo "setup.sh: done"

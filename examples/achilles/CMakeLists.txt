@@ -7,7 +7,10 @@ else()
   message(FATAL_ERROR "achilles_walk needs CLI11 (Debian package libcli11-dev)")
 endif()
 target_compile_definitions(achilles_walk PRIVATE
-  CIMPC_ACHILLES_URDF="${CMAKE_CURRENT_SOURCE_DIR}/achilles.urdf")
+  CIMPC_ACHILLES_URDF="${CMAKE_CURRENT_SOURCE_DIR}/achilles.urdf"
+  # the three.js + OrbitControls bundle that replay.html inlines (tools/replay/build.sh, run by
+  # scripts/setup.sh); may be missing when node/npm are not installed
+  CIMPC_REPLAY_JS="${PROJECT_SOURCE_DIR}/tools/replay/dist/cimpc-three.js")
 if(COMMAND cimpc_set_warnings)
   cimpc_set_warnings(achilles_walk)
 endif()
