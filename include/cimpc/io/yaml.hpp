@@ -332,16 +332,19 @@ class YamlMap {
   YamlNode node_;
 };
 
-// ---------------------------------------------------------------------------------------------
+}  // namespace cimpc::io
 
-namespace internal {
+// Not cimpc::io::internal: that name would hide cimpc::internal inside cimpc::io.
+namespace cimpc::internal::yaml {
 
 template <typename T>
 struct IsFixedVector : std::false_type {};
 template <int N>
 struct IsFixedVector<Eigen::Matrix<double, N, 1>> : std::bool_constant<(N > 0)> {};
 
-}  // namespace internal
+}  // namespace cimpc::internal::yaml
+
+namespace cimpc::io {
 
 template <typename T>
 T YamlNode::as() const {
@@ -357,7 +360,7 @@ T YamlNode::as() const {
   } else if constexpr (std::is_same_v<T, Eigen::VectorXd>) {
     return as_vector(kAnySize);
   } else {
-    static_assert(internal::IsFixedVector<T>::value,
+    static_assert(cimpc::internal::yaml::IsFixedVector<T>::value,
                   "YamlNode::as<T>: T must be double, int, bool, std::string, Eigen::VectorXd "
                   "or Eigen::Matrix<double, N, 1>");
     return T(as_vector(T::RowsAtCompileTime));
