@@ -1,0 +1,11 @@
+# cimpc-trajopt: solves a trajectory-optimization problem described by a YAML file.
+add_executable(cimpc-trajopt main.cpp)
+target_link_libraries(cimpc-trajopt PRIVATE cimpc::cimpc cimpc::io)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(cimpc-trajopt PRIVATE CLI11::CLI11)
+else()
+  message(FATAL_ERROR "cimpc-trajopt needs CLI11 (Debian package libcli11-dev)")
+endif()
+if(COMMAND cimpc_set_warnings)
+  cimpc_set_warnings(cimpc-trajopt)
+endif()

@@ -1,0 +1,54 @@
+// cimpc-trajopt: load a problem YAML (docs/trajopt.md), solve it with IDTO, write the result.
+//
+//   cimpc-trajopt examples/trajopt/pendulum.yaml --out pendulum_out
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cimpc/io/trajopt_output.hpp"
+#include "cimpc/io/trajopt_yaml.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Solve a trajectory-optimization problem described by a YAML file (docs/trajopt.md)"};
+  std::string problem_file;
+  std::string out_dir;
+  bool quiet = false;
+  std::optional<int> max_iterations;
+  app.add_option("problem", problem_file, "problem YAML file")->required();
+  app.add_option("--out,-o", out_dir, "output folder for q.csv, v.csv, tau.csv, stats.json")
+      ->required();
+  app.add_option("--max-iterations", max_iterations, "override solver.max_iterations")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet,-q", quiet, "print nothing but errors");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    cimpc::io::TrajoptConfig config = cimpc::io::load_trajopt_file(problem_file);
+    if (max_iterations) config.solver.max_iterations = *max_iterations;
+    cimpc::idto::Solution solution;
+    cimpc::idto::SolverStats stats;
+    cimpc::io::solve_trajopt(config, solution, stats);
+    cimpc::io::write_trajopt_output(out_dir, config.model, config.problem.time_step, solution,
+                                    stats);
+    if (!quiet) {
+      std::printf("%s: %s after %d iterations, cost %.6g -> %.6g, max constraint violation "
+                  "%.3g, %.1f ms; wrote %s\n",
+                  problem_file.c_str(), cimpc::idto::to_string(stats.status),
+                  stats.num_iterations, stats.initial_cost, stats.final_cost,
+                  stats.max_constraint_violation, stats.solve_time_ms, out_dir.c_str());
+    }
+    // a failed solve still writes its best iterate, but the exit code says so
+    const bool ok = stats.status == cimpc::idto::ExitStatus::kConverged ||
+                    stats.status == cimpc::idto::ExitStatus::kMaxIterations;
+    if (!ok) std::cerr << "cimpc-trajopt: solver stopped: " << stats.reason << "\n";
+    return ok ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "cimpc-trajopt: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,157 @@
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cimpc/core/exceptions.hpp"
+#include "cimpc/idto/trajectory_optimizer.hpp"
+#include "cimpc/multibody/model.hpp"
+
+/// Writes a trajectory-optimization result into a folder (part of the cimpc::io target):
+///
+///   q.csv, v.csv     t, then one column per coordinate, N + 1 rows (knots 0..N)
+///   tau.csv          t, one column per velocity coordinate, N rows (tau_t acts over [t, t+1])
+///   contact_forces.csv   t, then <sphere>_fx, _fy, _fz per contact sphere (world frame),
+///                        N + 1 rows; only when the solution has contact forces
+///   stats.json       summary and the per-iteration history (valid JSON: non-finite -> null)
+///
+/// Column names come from the model's joints: a 1-DoF joint gives its name; a free joint gives
+/// <joint>_qw, _qx, _qy, _qz, _x, _y, _z in q and <joint>_wx, _wy, _wz, _vx, _vy, _vz in v
+/// (the angular velocity first, world frame, as multibody/configuration.hpp).
+
+namespace cimpc::io {
+
+/// Column names of q (q = true) or v (q = false).
+inline std::vector<std::string> coordinate_names(const Model& model, bool q) {
+  std::vector<std::string> names;
+  for (int b = 1; b < model.nbodies; ++b) {
+    const std::string& joint = model.joint_names[b];
+    if (model.joint_type[b] == JointType::kFree) {
+      const char* suffixes_q[] = {"qw", "qx", "qy", "qz", "x", "y", "z"};
+      const char* suffixes_v[] = {"wx", "wy", "wz", "vx", "vy", "vz"};
+      if (q) {
+        for (const char* s : suffixes_q) names.push_back(joint + "_" + s);
+      } else {
+        for (const char* s : suffixes_v) names.push_back(joint + "_" + s);
+      }
+    } else {
+      names.push_back(joint);
+    }
+  }
+  return names;
+}
+
+}  // namespace cimpc::io
+
+namespace cimpc::internal::trajopt_output {
+
+// 17 significant digits: the CSV reads back to the same doubles
+inline std::string number(double x) {
+  if (!std::isfinite(x)) return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", x);
+  return buffer;
+}
+
+inline std::string json_number(double x) { return std::isfinite(x) ? number(x) : "null"; }
+
+inline std::ofstream open(const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw Error(path.string() + ": cannot open for writing");
+  return out;
+}
+
+inline void close(std::ofstream& out, const std::filesystem::path& path) {
+  out.close();
+  if (!out) throw Error(path.string() + ": write failed");
+}
+
+inline void write_csv(const std::filesystem::path& path, const std::vector<std::string>& header,
+                      const std::vector<Eigen::VectorXd>& rows, double dt) {
+  std::ofstream out = open(path);
+  out << "t";
+  for (const auto& name : header) out << "," << name;
+  out << "\n";
+  for (std::size_t t = 0; t < rows.size(); ++t) {
+    out << number(static_cast<double>(t) * dt);
+    for (Eigen::Index i = 0; i < rows[t].size(); ++i) out << "," << number(rows[t][i]);
+    out << "\n";
+  }
+  close(out, path);
+}
+
+}  // namespace cimpc::internal::trajopt_output
+
+namespace cimpc::io {
+
+/// Writes the files listed above into `dir` (created if needed).
+/// @throws cimpc::Error when a file cannot be written
+inline void write_trajopt_output(const std::string& dir, const Model& model, double time_step,
+                                 const idto::Solution& solution, const idto::SolverStats& stats) {
+  namespace out = cimpc::internal::trajopt_output;
+  const std::filesystem::path folder(dir);
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw Error(dir + ": cannot create the output folder (" + error.message() + ")");
+
+  out::write_csv(folder / "q.csv", coordinate_names(model, true), solution.q, time_step);
+  out::write_csv(folder / "v.csv", coordinate_names(model, false), solution.v, time_step);
+  out::write_csv(folder / "tau.csv", coordinate_names(model, false), solution.tau, time_step);
+  if (!solution.contact_forces.empty() && !model.contact_spheres.empty()) {
+    std::vector<std::string> header;
+    for (const auto& sphere : model.contact_spheres) {
+      for (const char* axis : {"_fx", "_fy", "_fz"}) header.push_back(sphere.name + axis);
+    }
+    std::vector<Eigen::VectorXd> rows;
+    for (const auto& knot : solution.contact_forces) {
+      Eigen::VectorXd row(3 * knot.size());
+      for (std::size_t s = 0; s < knot.size(); ++s) row.segment<3>(3 * s) = knot[s];
+      rows.push_back(row);
+    }
+    out::write_csv(folder / "contact_forces.csv", header, rows, time_step);
+  }
+
+  const std::filesystem::path json_path = folder / "stats.json";
+  std::ofstream json = out::open(json_path);
+  const auto n = out::json_number;
+  json << "{\n"
+       << "  \"converged\": " << (stats.status == idto::ExitStatus::kConverged ? "true" : "false")
+       << ",\n"
+       << "  \"exit_status\": \"" << idto::to_string(stats.status) << "\",\n"
+       << "  \"reason\": \"";
+  for (const char* c = stats.reason; c && *c; ++c) {
+    if (*c == '"' || *c == '\\') json << '\\';
+    if (static_cast<unsigned char>(*c) >= 0x20) json << *c;
+  }
+  json << "\",\n"
+       << "  \"iterations\": " << stats.num_iterations << ",\n"
+       << "  \"initial_cost\": " << n(stats.initial_cost) << ",\n"
+       << "  \"final_cost\": " << n(stats.final_cost) << ",\n"
+       << "  \"max_constraint_violation\": " << n(stats.max_constraint_violation) << ",\n"
+       << "  \"solve_ms\": " << n(stats.solve_time_ms) << ",\n"
+       << "  \"history\": [";
+  for (std::size_t i = 0; i < stats.iterations.size(); ++i) {
+    const idto::IterationStats& it = stats.iterations[i];
+    json << (i ? ",\n" : "\n") << "    {\"iteration\": " << it.iteration
+         << ", \"cost\": " << n(it.cost) << ", \"gradient_norm\": " << n(it.gradient_norm)
+         << ", \"trust_ratio\": " << n(it.trust_ratio)
+         << ", \"trust_region_radius\": " << n(it.trust_region_radius)
+         << ", \"step_norm\": " << n(it.step_norm)
+         << ", \"constraint_violation\": " << n(it.constraint_violation)
+         << ", \"accepted\": " << (it.accepted ? "true" : "false")
+         << ", \"time_ms\": {\"derivatives\": " << n(it.time_derivatives_ms)
+         << ", \"assembly\": " << n(it.time_assembly_ms)
+         << ", \"factorization\": " << n(it.time_factorization_ms)
+         << ", \"step\": " << n(it.time_step_ms) << ", \"other\": " << n(it.time_other_ms)
+         << ", \"total\": " << n(it.time_total_ms) << "}}";
+  }
+  json << (stats.iterations.empty() ? "]\n" : "\n  ]\n") << "}\n";
+  out::close(json, json_path);
+}
+
+}  // namespace cimpc::io
