@@ -185,6 +185,71 @@ TEST_CASE("reference_generator: gamepad mode turns the base quaternion", "[refer
   }
 }
 
+TEST_CASE("reference_generator: planned turns rotate footholds, feet and base together", "[reference]") {
+  Setup s;
+  s.clock.yaw_stance = 0.2;
+  s.clock.phase = 0.1;
+  ReferenceGeneratorParameters params;
+  params.options.alpha_override = 1.0;
+  HlipCommand command;
+  command.vx = 0.3;
+  command.wz = 0.35;
+  // the two switches go together; one without the other is refused
+  params.options.base_mode = BaseReferenceMode::kTurning;
+  CHECK_THROWS_AS(make_whole_body_reference(s.clock, s.measured, command, s.q0, params),
+                  cimpc::ConfigError);
+  params.hlip.plan_turns = true;
+  params.options.base_angular_velocity = BaseAngularVelocity::kFromBaseReference;
+  const WholeBodyReference ref = make_whole_body_reference(s.clock, s.measured, command, s.q0, params);
+  REQUIRE(ref.ik_failures == 0);
+  REQUIRE(ref.ik_clamped == 0);
+  const double dt = params.options.dt, t_ssp = params.hlip.hlip.t_ssp;
+  // step j lives in a frame turned by wz j T_SSP; its step vector is rotated with it
+  for (std::size_t j = 0; j < ref.plan.steps.size(); ++j) {
+    const PlannedStep& step = ref.plan.steps[j];
+    CHECK(step.yaw == Approx(0.2 + 0.35 * t_ssp * static_cast<double>(j)));
+    const Eigen::Vector2d u_local = internal::rot_2d(step.yaw).transpose() * step.u_W;
+    CHECK((u_local - step.decision.u_local()).norm() < 1e-12);
+  }
+  for (std::size_t k = 0; k < ref.targets.size(); ++k) {
+    const KnotTargets& t = ref.targets[k];
+    // one continuous heading psi(t) = psi_st + wz (phase + t) for the IK torso and the base
+    const double yaw = 0.2 + 0.35 * (0.1 + dt * static_cast<double>(k));
+    CHECK(t.yaw == Approx(yaw).margin(1e-12));
+    CHECK((ref.hlip.q[k].head<4>() - internal::yaw_quaternion(yaw)).norm() < 1e-12);
+    CHECK(ref.hlip.v[k].head<3>().isApprox(Vec3(0.0, 0.0, 0.35), 1e-9));
+    // base velocity along the heading
+    CHECK(ref.hlip.v[k](3) == Approx(0.3 * std::cos(yaw)).margin(1e-12));
+    CHECK(ref.hlip.v[k](4) == Approx(0.3 * std::sin(yaw)).margin(1e-12));
+    for (Foot side : {Foot::kLeft, Foot::kRight}) {
+      // the leg angles put each foot on its target with its planned heading (hip yaw != 0)
+      const LegPose leg = leg_forward_kinematics(LegAngles(ref.hlip.q[k].segment<5>(ach::leg_q_index(side))), kGeometry);
+      const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kGeometry.hip_center_T(side) + leg.d_T);
+      const Vec3& target = side == Foot::kLeft ? t.p_left_foot_W : t.p_right_foot_W;
+      CHECK((p_foot - target).norm() < 1e-9);
+      const Vec3 foot_x_W = internal::rot_z(t.yaw) * leg.foot_x_T();
+      const double foot_yaw = side == Foot::kLeft ? t.left_foot_yaw : t.right_foot_yaw;
+      CHECK(std::atan2(foot_x_W.y(), foot_x_W.x()) == Approx(foot_yaw).margin(1e-9));
+      CHECK(foot_x_W.z() == Approx(0.0).margin(1e-9));  // still flat
+    }
+  }
+  // base position integrated along the turning heading: the arc, not the chord
+  const double t_end = dt * params.options.num_intervals, psi0 = 0.2 + 0.35 * 0.1;
+  const double x_arc = 0.3 / 0.35 * (std::sin(psi0 + 0.35 * t_end) - std::sin(psi0));
+  const double y_arc = -0.3 / 0.35 * (std::cos(psi0 + 0.35 * t_end) - std::cos(psi0));
+  CHECK(ref.hlip.q.back()(4) - s.q0(4) == Approx(x_arc).margin(1e-12));
+  CHECK(ref.hlip.q.back()(5) - s.q0(5) == Approx(y_arc).margin(1e-12));
+  // without planned turns every knot keeps psi_st and zero hip yaw (as coded)
+  ReferenceGeneratorParameters faithful;
+  faithful.options.alpha_override = 1.0;
+  const WholeBodyReference straight = make_whole_body_reference(s.clock, s.measured, command, s.q0, faithful);
+  for (const KnotTargets& t : straight.targets) {
+    CHECK(t.yaw == 0.2);
+    CHECK(t.left_foot_yaw == 0.2);
+    CHECK(t.right_foot_yaw == 0.2);
+  }
+}
+
 TEST_CASE("reference_generator: IK failures follow the chosen handling", "[reference]") {
   const Setup s;
   ReferenceGeneratorParameters params;

@@ -100,6 +100,11 @@ struct Hlip3dParametersTpl {
   Scalar hip_bias = Scalar(0.3);         ///< [m] b, nominal foot-to-foot lateral distance
   FootPlacementGain gain = FootPlacementGain::kDeadbeat;  ///< as coded
   LqrWeightsTpl<Scalar> lqr;             ///< used only with gain == kLqr
+  /// Extension (off = as coded, §4.3: "the HLIP never plans a turn"): plan the yaw-rate
+  /// command into the footholds. Step j of the horizon lives in a frame of yaw
+  /// psi_j = psi_st + w_z j T_SSP, the LIP state is rotated into it at each reset, and the
+  /// knots carry the heading psi(t) = psi_st + w_z (phase + t) for the torso and feet.
+  bool plan_turns = false;
 };
 using Hlip3dParameters = Hlip3dParametersTpl<double>;
 
@@ -174,6 +179,7 @@ struct PlannedStepTpl {
   Vector3<Scalar> p_swing_target_W = Vector3<Scalar>::Zero();  ///< [m] swing touchdown point
   StepDecisionTpl<Scalar> decision;                    ///< prediction, targets, step, clip
   Vector2<Scalar> u_W = Vector2<Scalar>::Zero();       ///< [m] clipped step in the world
+  Scalar yaw = Scalar(0);  ///< [rad] psi_j of this step's frame (psi_st unless plan_turns)
   int num_knots() const { return static_cast<int>(phases.size()); }
 };
 using PlannedStep = PlannedStepTpl<double>;
@@ -191,6 +197,11 @@ struct KnotPlanTpl {
   /// [m] COM point: stance + R_z(psi)(p_x, p_y, 0) + (0, 0, z0) (§6.1)
   Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();
   Vector3<Scalar> v_com_W = Vector3<Scalar>::Zero();    ///< [m/s] R_z(psi)(v_x, v_y, 0)
+  /// [rad] headings at this knot: torso psi(t), stance foot psi_j, swing foot moving from
+  /// psi_{j-1} to psi_{j+1}; all psi_st unless plan_turns
+  Scalar yaw = Scalar(0);
+  Scalar stance_yaw = Scalar(0);
+  Scalar swing_yaw = Scalar(0);
 };
 using KnotPlan = KnotPlanTpl<double>;
 
@@ -254,8 +265,11 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
   out.gains = feedback_gains(params.gain, c, params.lqr);
   out.yaw = clock.yaw_stance;
   out.dt = dt;
-  const Matrix2<Scalar> R = internal::rot_2d(out.yaw);
   const Scalar z_off = params.swing.ground_offset;
+  // heading change per step: w_z T_SSP when turns are planned (T_DSP = 0)
+  const Scalar yaw_per_step = params.plan_turns ? cmd.wz * c.t_ssp : Scalar(0);
+  const Scalar yaw_rate = params.plan_turns ? cmd.wz : Scalar(0);
+  const Matrix2<Scalar> R = internal::rot_2d(out.yaw);
 
   // 1. initial state in the stance-yaw frame
   const Vector2<Scalar> p_rel = R.transpose() * (p_com_W - clock.p_stance_W).template head<2>();
@@ -275,6 +289,8 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
     step.first_knot = partition[j].first_knot;
     step.phases = partition[j].phases;
     const Scalar tau_first = step.phases.front();
+    step.yaw = out.yaw + Scalar(static_cast<int>(j)) * yaw_per_step;
+    const Matrix2<Scalar> R_j = internal::rot_2d(step.yaw);
 
     // 2.1 continuous solution at the knots of this step
     for (const Scalar& tau : step.phases) {
@@ -282,7 +298,7 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
     }
     // 2.2-2.4 prediction, targets, law and clip
     step.decision = decide_step(x_first, tau_first, step.swing, cmd, c, out.gains, params);
-    step.u_W = R * step.decision.u_local();
+    step.u_W = R_j * step.decision.u_local();
 
     // 2.5 foot bookkeeping
     if (j == 0) {
@@ -308,9 +324,12 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
       knot.p_swing_W = swing.position;
       knot.v_swing_W = swing.velocity;
       const Vector2<Scalar> offset =
-          R * Vector2<Scalar>(knot.state.sagittal(0), knot.state.lateral(0));
+          R_j * Vector2<Scalar>(knot.state.sagittal(0), knot.state.lateral(0));
       const Vector2<Scalar> velocity =
-          R * Vector2<Scalar>(knot.state.sagittal(1), knot.state.lateral(1));
+          R_j * Vector2<Scalar>(knot.state.sagittal(1), knot.state.lateral(1));
+      knot.yaw = step.yaw + yaw_rate * knot.phase;
+      knot.stance_yaw = step.yaw;
+      knot.swing_yaw = step.yaw + yaw_per_step * (Scalar(2) * knot.phase / c.t_ssp - Scalar(1));
       knot.p_com_W = step.p_stance_W + Vector3<Scalar>(offset(0), offset(1), c.z0);
       knot.v_com_W = Vector3<Scalar>(velocity(0), velocity(1), Scalar(0));
       out.knots.push_back(knot);
@@ -321,6 +340,14 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
       Hlip3dStateTpl<Scalar> x_plus = step.decision.predicted_pre_impact;
       x_plus.sagittal(0) -= step.decision.ux.value;
       x_plus.lateral(0) -= step.decision.uy.value;
+      if (params.plan_turns) {
+        // express the state in the next step's frame, turned by yaw_per_step
+        const Matrix2<Scalar> R_back = internal::rot_2d(Scalar(-yaw_per_step));
+        const Vector2<Scalar> p = R_back * Vector2<Scalar>(x_plus.sagittal(0), x_plus.lateral(0));
+        const Vector2<Scalar> v = R_back * Vector2<Scalar>(x_plus.sagittal(1), x_plus.lateral(1));
+        x_plus.sagittal = Vector2<Scalar>(p(0), v(0));
+        x_plus.lateral = Vector2<Scalar>(p(1), v(1));
+      }
       x_first = ssp_flow(x_plus, c.lambda, partition[j + 1].phases.front());
     }
   }

@@ -119,19 +119,23 @@ struct KnotTargetsTpl {
   Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();    ///< [m] static_com point target
   Vector3<Scalar> p_torso_W = Vector3<Scalar>::Zero();  ///< [m] COM point + R_z(psi) p_torso_com
   Quaternion4<Scalar> quat_torso = Quaternion4<Scalar>(Scalar(1), Scalar(0), Scalar(0), Scalar(0));
-  Scalar yaw = Scalar(0);                                 ///< [rad] torso and foot heading psi_st
+  Scalar yaw = Scalar(0);                                 ///< [rad] torso heading psi
   Vector3<Scalar> p_left_foot_W = Vector3<Scalar>::Zero();   ///< [m] left foot frame
   Vector3<Scalar> p_right_foot_W = Vector3<Scalar>::Zero();  ///< [m] right foot frame
+  Scalar left_foot_yaw = Scalar(0);   ///< [rad] heading of the flat left foot
+  Scalar right_foot_yaw = Scalar(0);  ///< [rad] heading of the flat right foot
   Foot stance = Foot::kRight;
 };
 using KnotTargets = KnotTargetsTpl<double>;
 
 /// Targets of one knot: COM point s + R_z(psi)(p_x, p_y, 0) + (0, 0, z0); upright torso with
-/// yaw psi at COM point - R_z(psi) c_T; stance foot at s, swing foot on its Bezier curve.
+/// the knot's yaw psi at COM point - R_z(psi) c_T; stance foot at s, swing foot on its Bezier
+/// curve, each foot flat with its planned heading (all psi_st unless turns are planned).
 template <typename Scalar>
-KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot, const Scalar& yaw,
+KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot,
                                     const AchillesLegGeometryTpl<Scalar>& geometry) {
   KnotTargetsTpl<Scalar> out;
+  const Scalar& yaw = knot.yaw;
   out.yaw = yaw;
   out.p_com_W = knot.p_com_W;
   out.quat_torso = internal::yaw_quaternion(yaw);
@@ -139,11 +143,14 @@ KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot, const Scala
   out.stance = knot.stance;
   out.p_left_foot_W = knot.stance == Foot::kLeft ? knot.p_stance_W : knot.p_swing_W;
   out.p_right_foot_W = knot.stance == Foot::kLeft ? knot.p_swing_W : knot.p_stance_W;
+  out.left_foot_yaw = knot.stance == Foot::kLeft ? knot.stance_yaw : knot.swing_yaw;
+  out.right_foot_yaw = knot.stance == Foot::kLeft ? knot.swing_yaw : knot.stance_yaw;
   return out;
 }
 
-/// Leg IK of one knot for a flat foot heading with the torso (x_hat = e_x in the torso frame):
-/// d = R_z(psi)^T (p_foot - p_com) + c_T - H_s (§6.1-§6.2).
+/// Leg IK of one knot for a flat foot: d = R_z(psi)^T (p_foot - p_com) + c_T - H_s (§6.1-§6.2),
+/// foot axis x_hat = R_z(psi_foot - psi) e_x in the torso frame (e_x, zero hip yaw, as coded
+/// when the foot heads with the torso).
 template <typename Scalar>
 LegIkResultTpl<Scalar> knot_leg_ik(const KnotTargetsTpl<Scalar>& targets, Foot side,
                                    const AchillesLegGeometryTpl<Scalar>& geometry,
@@ -153,13 +160,22 @@ LegIkResultTpl<Scalar> knot_leg_ik(const KnotTargetsTpl<Scalar>& targets, Foot s
   const Vector3<Scalar> p_foot_com = internal::rot_z(targets.yaw).transpose() *
                                      (p_foot - targets.p_com_W);
   const Vector3<Scalar> d = p_foot_com + geometry.static_com_T - geometry.hip_center_T(side);
-  return leg_inverse_kinematics(d, Vector3<Scalar>(Vector3<Scalar>::UnitX()), geometry, policy);
+  using std::cos;
+  using std::sin;
+  const Scalar relative_yaw =
+      (side == Foot::kLeft ? targets.left_foot_yaw : targets.right_foot_yaw) - targets.yaw;
+  const Vector3<Scalar> x_hat(cos(relative_yaw), sin(relative_yaw), Scalar(0));
+  return leg_inverse_kinematics(d, x_hat, geometry, policy);
 }
 
 /// How the base reference is propagated from the commands (§7).
 enum class BaseReferenceMode {
   kScripted,  ///< identity quaternion, position (x0 + vx t, y0 + vy t), world-frame commands
   kGamepad,   ///< quaternion yaw psi_st + wz t, velocity R_z(psi_st)(vx, vy)
+  /// Extension, needs Hlip3dParameters::plan_turns: yaw psi(t) = psi_st + wz (phase + t), the
+  /// heading of the planned footholds; position integrated along that heading, velocity
+  /// R_z(psi(t))(vx, vy).
+  kTurning,
 };
 
 /// Base-height reference convention (§7).
@@ -220,24 +236,42 @@ struct BaseReferenceKnotTpl {
 using BaseReferenceKnot = BaseReferenceKnotTpl<double>;
 
 /// Base reference at t_i (§7). The height is z0 + 0.28 (as coded) or z0 + 0.28 + ankle height.
-/// @param x0, y0 measured base position [m]; yaw_stance psi_st (gamepad mode)
+/// @param x0, y0 measured base position [m]; yaw_stance psi_st (gamepad and turning modes)
+/// @param phase time since the current step began [s] (turning mode)
 template <typename Scalar>
 BaseReferenceKnotTpl<Scalar> base_reference_knot(const Scalar& t_i, const Scalar& x0,
                                                  const Scalar& y0,
                                                  const HlipCommandTpl<Scalar>& command,
                                                  const Scalar& yaw_stance,
                                                  const ReferenceOptionsTpl<Scalar>& options,
-                                                 const AchillesLegGeometryTpl<Scalar>& geometry) {
+                                                 const AchillesLegGeometryTpl<Scalar>& geometry,
+                                                 const Scalar& phase = Scalar(0)) {
+  using std::abs;
+  using std::sin;
   BaseReferenceKnotTpl<Scalar> out;
   Scalar z = command.z0 - geometry.static_com_T.z();
   if (options.base_height == BaseHeightConvention::kAnkleCorrected) z += geometry.ankle_height;
-  Vector2<Scalar> v_xy(command.vx, command.vy);
+  const Vector2<Scalar> v_cmd(command.vx, command.vy);
+  Vector2<Scalar> v_xy = v_cmd;
+  Vector2<Scalar> displacement = v_cmd * t_i;
   if (options.base_mode == BaseReferenceMode::kGamepad) {
     // rotation about world z: R_z(wz t) * q_yaw(psi_st)
     out.quat = internal::yaw_quaternion(yaw_stance + command.wz * t_i);
-    v_xy = internal::rot_2d(yaw_stance) * v_xy;
+    v_xy = internal::rot_2d(yaw_stance) * v_cmd;
+    displacement = v_xy * t_i;
+  } else if (options.base_mode == BaseReferenceMode::kTurning) {
+    // psi(s) = psi_0 + wz s from psi_0 = psi(phase); the displacement is the integral of
+    // R_z(psi(s)) v ds over [0, t_i] = t_i sinc(wz t_i / 2) R_z(psi_0 + wz t_i / 2) v
+    const Scalar psi_0 = yaw_stance + command.wz * phase;
+    const Scalar half_turn = command.wz * t_i / Scalar(2);
+    const Scalar sinc = abs(half_turn) < Scalar(1e-4)
+                            ? Scalar(1) - half_turn * half_turn / Scalar(6)
+                            : Scalar(sin(half_turn) / half_turn);
+    out.quat = internal::yaw_quaternion(Scalar(psi_0 + command.wz * t_i));
+    v_xy = internal::rot_2d(Scalar(psi_0 + command.wz * t_i)) * v_cmd;
+    displacement = t_i * sinc * (internal::rot_2d(Scalar(psi_0 + half_turn)) * v_cmd);
   }
-  out.p_W = Vector3<Scalar>(x0 + v_xy(0) * t_i, y0 + v_xy(1) * t_i, z);
+  out.p_W = Vector3<Scalar>(x0 + displacement(0), y0 + displacement(1), z);
   out.v_W = Vector3<Scalar>(v_xy(0), v_xy(1), Scalar(0));
   return out;
 }
@@ -274,7 +308,8 @@ template <typename Scalar>
 ReferenceTrajectoryTpl<Scalar> make_standing_reference(
     const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing, const Scalar& x0, const Scalar& y0,
     const HlipCommandTpl<Scalar>& command, const Scalar& yaw_stance,
-    const ReferenceOptionsTpl<Scalar>& options, const AchillesLegGeometryTpl<Scalar>& geometry) {
+    const ReferenceOptionsTpl<Scalar>& options, const AchillesLegGeometryTpl<Scalar>& geometry,
+    const Scalar& phase = Scalar(0)) {
   CIMPC_CHECK_SIZE(q_standing.size(), achilles::kNq, "q_standing");
   internal::check_finite_vector(q_standing, "q_standing");
   internal::check_finite(x0, "x0");
@@ -291,7 +326,7 @@ ReferenceTrajectoryTpl<Scalar> make_standing_reference(
     VectorX<Scalar>& q = out.q[static_cast<std::size_t>(i)];
     VectorX<Scalar>& v = out.v[static_cast<std::size_t>(i)];
     const auto base = base_reference_knot(Scalar(i) * options.dt, x0, y0, command, yaw_stance,
-                                          options, geometry);
+                                          options, geometry, phase);
     q.template segment<4>(achilles::kQuaternionQ) = base.quat;
     q.template segment<3>(achilles::kBasePositionQ) = base.p_W;
     if (options.arms == ArmReference::kZero) {
@@ -353,7 +388,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
   }
   for (std::size_t k = 0; k < n; ++k) {
     // task-space targets and the IK torso pose (§6.1)
-    const KnotTargetsTpl<Scalar> targets = knot_targets(plan.knots[k], plan.yaw, geometry);
+    const KnotTargetsTpl<Scalar> targets = knot_targets(plan.knots[k], geometry);
     out.targets.push_back(targets);
     q[k].template segment<4>(achilles::kQuaternionQ) = targets.quat_torso;
     q[k].template segment<3>(achilles::kBasePositionQ) = targets.p_torso_W;
@@ -382,7 +417,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
   // overwrite the base with the command-driven upright pose (§7)
   for (std::size_t k = 0; k < n; ++k) {
     const auto base = base_reference_knot(Scalar(k) * options.dt, x0, y0, command, plan.yaw,
-                                          options, geometry);
+                                          options, geometry, plan.knots.front().phase);
     q[k].template segment<4>(achilles::kQuaternionQ) = base.quat;
     q[k].template segment<3>(achilles::kBasePositionQ) = base.p_W;
     out.trajectory.v[k].template segment<3>(achilles::kBaseLinearV) = base.v_W;
@@ -489,6 +524,10 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   const ReferenceOptionsTpl<Scalar>& options = params.options;
   if (!(options.dt > Scalar(0))) throw ConfigError("hlip: reference dt must be positive");
   if (options.num_intervals < 1) throw ConfigError("hlip: reference needs num_intervals >= 1");
+  if ((options.base_mode == BaseReferenceMode::kTurning) != params.hlip.plan_turns) {
+    // the torso yaw of the leg IK and the base yaw must be the same heading
+    throw ConfigError("hlip: base_mode kTurning and hlip.plan_turns must be set together");
+  }
 
   WholeBodyReferenceTpl<Scalar> out;
   const Scalar x0 = measured.q(achilles::kBasePositionQ);
@@ -509,7 +548,8 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
 
   // standing reference (§8)
   out.standing =
-      make_standing_reference(q_standing, x0, y0, cmd, out.plan.yaw, options, params.geometry);
+      make_standing_reference(q_standing, x0, y0, cmd, out.plan.yaw, options, params.geometry,
+                              out.plan.knots.front().phase);
 
   // blend weight from commands and measured base velocities (§9)
   out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(achilles::kBaseLinearV),

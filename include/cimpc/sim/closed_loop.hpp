@@ -94,6 +94,14 @@ struct WalkerParameters {
   hlip::ReferenceGeneratorParameters reference;
   hlip::GaitParameters gait;
   MpcParameters mpc = MpcParameters::paper_defaults();
+  /// Footholds, torso and base of the MPC's reference follow the yaw-rate command
+  /// (hlip::Hlip3dParameters::plan_turns with BaseReferenceMode::kTurning). Off gives the
+  /// paper's code: scripted base, turning left to the MPC alone (it then barely turns).
+  bool plan_turns = true;
+  /// [1/s] heading hold: the controller is given w_z + k (psi_cmd - psi), psi_cmd the integral
+  /// of the commanded yaw rate, so that heading errors (a turn that lags) do not accumulate.
+  /// 0 passes the yaw-rate command through unchanged.
+  double heading_gain = 1.0;
   double fall_height = 0.1;       ///< [m] the run is a fall when the torso origin goes below
   double log_period = 0.01;       ///< [s] between log rows
 
@@ -221,6 +229,11 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   // CI-MPC state (controllers proposed and mpc)
   hlip::ReferenceGeneratorParameters mpc_reference = params.reference;
   mpc_reference.options = hlip::ReferenceOptions();
+  mpc_reference.hlip.plan_turns = params.plan_turns;
+  if (params.plan_turns) {
+    mpc_reference.options.base_mode = hlip::BaseReferenceMode::kTurning;
+    mpc_reference.options.base_angular_velocity = hlip::BaseAngularVelocity::kFromBaseReference;
+  }
   mpc_reference.options.num_intervals = params.mpc.num_steps;
   mpc_reference.options.dt = params.mpc.time_step;
   if (controller == ControllerKind::kMpc) mpc_reference.options.alpha_override = 0.0;
@@ -294,8 +307,11 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
         const hlip::FootPose right{data.X_WF[right_foot].p, internal::yaw_of(data.X_WF[right_foot].R)};
         clock = hlip::tick_gait_clock(clock, t, left, right, params.gait);
         const hlip::MeasuredState measured{q_meas, v_meas, data.com, data.v_com};
+        hlip::HlipCommand steered = command;
+        steered.wz += params.heading_gain *
+                      std::remainder(heading - internal::yaw_of(data.X_WB[1].R), 2 * M_PI);
         const hlip::WholeBodyReference ref = hlip::make_whole_body_reference(
-            clock, measured, command, params.q_standing,
+            clock, measured, steered, params.q_standing,
             controller == ControllerKind::kHlip ? params.reference : mpc_reference, previous_legs);
         previous_legs = ref.last_legs;
         if (controller == ControllerKind::kHlip) {
