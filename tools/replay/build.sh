@@ -22,7 +22,7 @@ if [[ -f "$bundle" && -f "$stamp_file" && "$(cat "$stamp_file")" == "$stamp" ]];
 fi
 
 echo "replay/build.sh: npm ci (three, esbuild; versions pinned in package-lock.json)"
-npm ci --no-audit --no-fund --loglevel=error || warn "npm ci failed"
+npm ci --no-audit --no-fund --loglevel=error --fetch-timeout=60000 --fetch-retries=1 || warn "npm ci failed"
 mkdir -p dist
 rm -f "$stamp_file"
 # to a temporary file first, so that an interrupted build never leaves a truncated bundle
