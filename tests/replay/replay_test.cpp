@@ -418,7 +418,7 @@ Environment test_environment() {
 }
 
 fs::path test_dir() {
-  const fs::path dir = fs::temp_directory_path() / ("cimpc_replay_test_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / "cimpc_replay_test";  // kept for a look
   fs::create_directories(dir);
   return dir;
 }
@@ -585,7 +585,7 @@ TEST_CASE("replay: the page renders in headless Chromium", "[replay][chromium]")
                              "' --headless=new --no-sandbox --disable-gpu --enable-unsafe-swiftshader "
                              "--use-angle=swiftshader --no-first-run --disable-extensions --hide-scrollbars "
                              "--disable-dev-shm-usage --user-data-dir='" +
-                             (dir / "profile").string() + "' --window-size=800,600 --virtual-time-budget=3000 ";
+                             (dir / ("profile_" + std::to_string(::getpid()))).string() + "' --window-size=800,600 --virtual-time-budget=3000 ";
   // the DOM after 3 s of virtual time, playing at 0.1x: ready, and the playback has advanced
   const std::string playing = "'file://" + page.string() + "?speed=0.1'";
   const fs::path dom = dir / "dom.html", log = dir / "chromium.log";
@@ -623,5 +623,5 @@ TEST_CASE("replay: the page renders in headless Chromium", "[replay][chromium]")
   CHECK(robot_blue > 1000);
   CHECK(lit_orange > 50);
   std::error_code ignored;
-  fs::remove_all(dir / "profile", ignored);
+  fs::remove_all(dir / ("profile_" + std::to_string(::getpid())), ignored);
 }
