@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -230,4 +231,87 @@ TEST_CASE("Achilles stands on flat ground with small base wrench (N = 25, dt = 0
   WARN("Achilles N=25: " << stats.num_iterations << " iterations, per iteration " << total / n
                          << " ms (derivatives " << derivatives / n << ", assembly "
                          << assembly / n << ", factorization " << factorization / n << ")");
+}
+
+TEST_CASE("Achilles contact partials: exact vs central differences (contact-only and whole tau)",
+          "[idto][contact][derivatives][achilles]") {
+  const Model model = io::load_urdf(test::achilles_urdf_path());
+  const int N = 3;
+  idto::ProblemDefinition p = achilles_standing(model, N, 0.05);
+  // feet slightly in the ground and moving: every sphere in contact, with slip
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Trajectory q(N + 1, p.q_init);
+  for (int t = 1; t <= N; ++t) {
+    Eigen::VectorXd dq(model.nv);
+    for (int i = 0; i < model.nv; ++i) dq[i] = 0.01 * unit(rng);
+    dq[5] = -0.004 * t;  // base sinks: deeper contact at later knots
+    dq[3] = 0.01 * t;    // and slides forward
+    q[t] = integrate(model, p.q_init, dq);
+  }
+  idto::SolverParameters params;
+  params.contact.stiffness = 2000;
+  params.contact.smoothing = 0.008;
+  params.contact.stiction_velocity = 0.5;
+  idto::SolverParameters contact_fd = params, full_fd = params;
+  contact_fd.contact_derivatives = idto::ContactDerivativeMethod::kCentralDifferences;
+  full_fd.derivatives = idto::DerivativeMethod::kCentralDifferences;
+  const Environment ground = Environment::flat_ground();
+  idto::TrajectoryOptimizer exact(model, ground, p, params);
+  idto::TrajectoryOptimizer contact_numeric(model, ground, p, contact_fd);
+  idto::TrajectoryOptimizer numeric(model, ground, p, full_fd);
+  Trajectory tau_e, tau_c, tau_n;
+  std::vector<Eigen::MatrixXd> Tp_e, T0_e, Tm_e, Tp_c, T0_c, Tm_c, Tp_n, T0_n, Tm_n;
+  exact.calc_tau_partials(q, tau_e, Tp_e, T0_e, Tm_e);
+  contact_numeric.calc_tau_partials(q, tau_c, Tp_c, T0_c, Tm_c);
+  numeric.calc_tau_partials(q, tau_n, Tp_n, T0_n, Tm_n);
+  double err_contact = 0, err_full = 0;
+  for (int t = 0; t < N; ++t) {
+    INFO("t = " << t);
+    CHECK((tau_e[t] - tau_c[t]).norm() == 0.0);
+    const double scale = std::max(1.0, max_abs(Tp_e[t]));
+    err_contact = std::max({err_contact, max_abs(Tp_e[t] - Tp_c[t]) / scale,
+                            max_abs(T0_e[t] - T0_c[t]) / scale});
+    err_full = std::max({err_full, max_abs(Tp_e[t] - Tp_n[t]) / scale,
+                         max_abs(T0_e[t] - T0_n[t]) / scale, max_abs(Tm_e[t] - Tm_n[t]) / scale});
+  }
+  CHECK(err_contact < 1e-6);
+  CHECK(err_full < 1e-5);
+  WARN("Achilles contact partials, relative error vs contact-only FD " << err_contact
+                                                                       << ", vs whole-tau FD "
+                                                                       << err_full);
+}
+
+TEST_CASE("Achilles standing: exact and finite-difference contact partials give the same plan",
+          "[idto][contact][achilles]") {
+  const Model model = io::load_urdf(test::achilles_urdf_path());
+  const idto::ProblemDefinition p = achilles_standing(model, 25, 0.05);
+  idto::SolverParameters params;
+  params.contact.stiffness = 2000;
+  params.contact.dissipation_velocity = 0.1;
+  params.contact.smoothing = 0.008;
+  params.contact.friction_coefficient = 0.5;
+  params.contact.stiction_velocity = 0.5;
+  params.max_iterations = 15;
+  idto::SolverParameters fd = params;
+  fd.contact_derivatives = idto::ContactDerivativeMethod::kCentralDifferences;
+  const Environment ground = Environment::flat_ground();
+  idto::TrajectoryOptimizer exact(model, ground, p, params), numeric(model, ground, p, fd);
+  idto::Solution sol_e, sol_n;
+  idto::SolverStats st_e, st_n;
+  exact.solve(sol_e, st_e);
+  numeric.solve(sol_n, st_n);
+  double dq = 0, dtau_base = 0;
+  for (int t = 0; t <= p.num_steps; ++t) dq = std::max(dq, max_abs(sol_e.q[t] - sol_n.q[t]));
+  for (int t = 0; t < p.num_steps; ++t)
+    dtau_base = std::max(dtau_base, max_abs(sol_e.tau[t].head<6>()));
+  const double weight = model.total_mass() * 9.81;
+  CHECK(dtau_base < 1e-3 * weight);  // base wrench ~ 0 (the unactuated rows)
+  CHECK(dq < 1e-5);
+  CHECK(std::abs(st_e.final_cost - st_n.final_cost) < 1e-6 * std::max(1.0, st_n.final_cost));
+  WARN("Achilles standing, exact vs FD contact partials: max |dq| " << dq << ", cost "
+                                                                    << st_e.final_cost << " vs "
+                                                                    << st_n.final_cost
+                                                                    << ", max |tau_base| "
+                                                                    << dtau_base);
 }

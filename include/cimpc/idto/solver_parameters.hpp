@@ -25,6 +25,16 @@ enum class DerivativeMethod {
   kCentralDifferences,
 };
 
+/// q-partial of the contact term -sum J_c^T f inside DerivativeMethod::kAnalytic (the v-partial
+/// is always exact).
+enum class ContactDerivativeMethod {
+  /// Exact: force-law, signed-distance and second-order kinematic partials (docs/contact.md §5).
+  kAnalytic,
+  /// Central differences of the contact term over the DoFs that support a sphere in contact
+  /// (two forward kinematics per DoF and knot; test oracle and speed-up reference).
+  kCentralDifferences,
+};
+
 /// Diagonal scaling of the trust region (§6), D_ii from the Hessian diagonal H_ii.
 enum class ScalingMethod {
   kSqrt,                ///< min(1, H_ii^(-1/2))
@@ -39,6 +49,7 @@ template <typename Scalar>
 struct SolverParametersTpl {
   SolverMethod method = SolverMethod::kTrustRegion;
   DerivativeMethod derivatives = DerivativeMethod::kAnalytic;
+  ContactDerivativeMethod contact_derivatives = ContactDerivativeMethod::kAnalytic;
   int max_iterations = 100;             ///< iteration budget (also the MPC budget), >= 0
   int max_linesearch_iterations = 50;   ///< Armijo halvings (factor 0.8) before giving up
   Scalar armijo_c = Scalar(1e-4);       ///< sufficient-decrease constant of §5.6

@@ -14,6 +14,7 @@
 #include "cimpc/algorithm/rnea_derivatives.hpp"
 #include "cimpc/contact/compliant_contact.hpp"
 #include "cimpc/contact/environment.hpp"
+#include "cimpc/contact/generalized_force.hpp"
 #include "cimpc/contact/signed_distance.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/idto/constrained_step.hpp"
@@ -186,14 +187,16 @@ class TrajectoryOptimizerTpl {
   void calc_inverse_dynamics(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
                              const VectorX<Scalar>& a, VectorX<Scalar>& tau,
                              Vector3<Scalar>* sphere_forces = nullptr);
-  // tau -= sum J_c^T f at (q, v); dtau_dv -= J_c^T df/dv_rel J_c if given. Returns whether
-  // any pair lies within the query cutoff (§2.6).
-  bool add_contact_forces(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
-                          VectorX<Scalar>& tau, MatrixX<Scalar>* dtau_dv,
-                          Vector3<Scalar>* sphere_forces);
-  // Dq += d(-sum J_c^T f)/dq by central differences in the tangent space, Dv exact
-  void add_contact_derivatives(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
-                               MatrixX<Scalar>& Dq, MatrixX<Scalar>& Dv);
+  // tau -= sum J_c^T f at the placements of `data` (FK at q done) and velocity v; the
+  // partials are accumulated if given. Returns whether any pair lies within the cutoff (§2.6).
+  bool add_contact_forces(const DataTpl<Scalar>& data, const VectorX<Scalar>& v,
+                          VectorX<Scalar>& tau, MatrixX<Scalar>* dtau_dq,
+                          MatrixX<Scalar>* dtau_dv, Vector3<Scalar>* sphere_forces);
+  // Dq, Dv += d(-sum J_c^T f)/dq, /dv at (q, v), `data` at q: exact, or central differences
+  // in q (parameters.contact_derivatives)
+  void add_contact_derivatives(const DataTpl<Scalar>& data, const VectorX<Scalar>& q,
+                               const VectorX<Scalar>& v, MatrixX<Scalar>& Dq,
+                               MatrixX<Scalar>& Dv);
   void calc_values(const Trajectory& q, Values& values);
   // T+, T0, T- into T_plus_ ... from the cached values
   void calc_partials(const Trajectory& q, const Values& values);
@@ -236,9 +239,7 @@ class TrajectoryOptimizerTpl {
   int nspheres_ = 0;
   Scalar phi_max_;
   std::vector<SignedDistanceTpl<Scalar>> pairs_;
-  ContactForceTpl<Scalar> contact_force_;
-  Matrix3X<Scalar> Jc_;
-  Matrix3X<Scalar> dfJ_;
+  ContactGeneralizedForceWorkspaceTpl<Scalar> contact_ws_;
   VectorX<Scalar> tau_c_p_, tau_c_m_, q_c_pert_;
   std::vector<char> active_dofs_;  // DoFs supporting a sphere in contact (derivative pass)
   int N_;

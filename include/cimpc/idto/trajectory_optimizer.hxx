@@ -58,6 +58,7 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
       data_(model),
       contact_data_(model),
       phi_max_(0),
+      contact_ws_(model, environment.num_shapes()),
       N_(problem.num_steps),
       nq_(model.nq),
       nv_(model.nv),
@@ -87,8 +88,6 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
   has_contact_ = nspheres_ > 0 && environment_.num_shapes() > 0;
   if (has_contact_) phi_max_ = query_cutoff_distance(parameters_.contact);
   pairs_.reserve(static_cast<std::size_t>(environment_.num_shapes()));
-  Jc_ = Matrix3X<Scalar>::Zero(3, nv_);
-  dfJ_ = Jc_;
   tau_c_p_ = VectorX<Scalar>::Zero(nv_);
   tau_c_m_ = tau_c_p_;
   q_c_pert_ = problem_.q_init;
@@ -231,71 +230,59 @@ void TrajectoryOptimizerTpl<Scalar>::calc_inverse_dynamics(const VectorX<Scalar>
   // §1.4: tau = M a + C v - tau_g + D v - sum J_c^T f (all at the end of the interval)
   tau = rnea(model_, data_, q, v, a);
   tau.array() += model_.damping.array() * v.array();
-  if (has_contact_) add_contact_forces(q, v, tau, nullptr, sphere_forces);
+  // rnea's forward pass left data_.X_WB, data_.J at q: the contact term reuses them
+  if (has_contact_) add_contact_forces(data_, v, tau, nullptr, nullptr, sphere_forces);
 }
 
 template <typename Scalar>
-bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(const VectorX<Scalar>& q,
+bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(const DataTpl<Scalar>& data,
                                                         const VectorX<Scalar>& v,
                                                         VectorX<Scalar>& tau,
+                                                        MatrixX<Scalar>* dtau_dq,
                                                         MatrixX<Scalar>* dtau_dv,
                                                         Vector3<Scalar>* sphere_forces) {
-  // §2: every robot sphere against every environment shape within the cutoff phi_max
-  forward_kinematics(model_, contact_data_, q);
-  bool any = false;
-  if (dtau_dv) std::fill(active_dofs_.begin(), active_dofs_.end(), char(0));
-  for (int s = 0; s < nspheres_; ++s) {
-    const ContactSphereTpl<Scalar>& sphere = model_.contact_spheres[s];
-    const Vector3<Scalar> c = contact_data_.X_WB[sphere.body].act_point(sphere.p_BC);
-    if (sphere_forces) sphere_forces[s].setZero();
-    calc_signed_distances(environment_, c, sphere.radius, phi_max_, pairs_);
-    if (dtau_dv && !pairs_.empty()) {
-      // only the ancestors of the sphere's body move it (J_c is zero elsewhere)
-      for (int i = 0; i < nv_; ++i)
-        if (model_.is_ancestor_or_self(model_.body_of_v[i], sphere.body)) active_dofs_[i] = 1;
-    }
-    for (const SignedDistanceTpl<Scalar>& pair : pairs_) {
-      any = true;
-      // J_c: translational Jacobian of B's material point at the contact point (§2.2)
-      point_jacobian(model_, contact_data_, sphere.body, pair.p_WC, Jc_);
-      const Vector3<Scalar> v_rel = Jc_ * v;
-      if (dtau_dv) {
-        calc_contact_force_derivatives(parameters_.contact, pair.phi, pair.n, v_rel,
-                                       contact_force_);
-        // d(-J^T f)/dv = -J^T (df/dv_rel) J (J does not depend on v)
-        dfJ_.noalias() = contact_force_.df_dvrel * Jc_;
-        dtau_dv->noalias() -= Jc_.transpose() * dfJ_;
-      } else {
-        calc_contact_force(parameters_.contact, pair.phi, pair.n, v_rel, contact_force_);
-      }
-      // §2.5: tau_contact = -J_c^T f
-      tau.noalias() -= Jc_.transpose() * contact_force_.f;
-      if (sphere_forces) sphere_forces[s] += contact_force_.f;
-    }
-  }
-  return any;
+  // §2: every robot sphere against every environment shape within the cutoff phi_max, at the
+  // placements of `data` (forward kinematics at q already done)
+  return add_contact_generalized_forces(model_, data, environment_, parameters_.contact, phi_max_,
+                                        v, tau, contact_ws_, dtau_dq, dtau_dv, sphere_forces);
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(const VectorX<Scalar>& q,
+void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(const DataTpl<Scalar>& data,
+                                                             const VectorX<Scalar>& q,
                                                              const VectorX<Scalar>& v,
                                                              MatrixX<Scalar>& Dq,
                                                              MatrixX<Scalar>& Dv) {
-  // exact in v; central differences in q (d(J_c^T f)/dq needs second-order kinematics)
   tau_c_p_.setZero();
-  if (!add_contact_forces(q, v, tau_c_p_, &Dv, nullptr)) return;  // no pair: zero partials
+  if (parameters_.contact_derivatives == ContactDerivativeMethod::kAnalytic) {
+    // exact in q and v (docs/contact.md §5)
+    add_contact_forces(data, v, tau_c_p_, &Dq, &Dv, nullptr);
+    return;
+  }
+  // exact in v; central differences in q over the DoFs that support a sphere in contact
+  if (!add_contact_forces(data, v, tau_c_p_, nullptr, &Dv, nullptr)) return;  // no pair
+  std::fill(active_dofs_.begin(), active_dofs_.end(), char(0));
+  for (int s = 0; s < nspheres_; ++s) {
+    const ContactSphereTpl<Scalar>& sphere = model_.contact_spheres[s];
+    const Vector3<Scalar> c = data.X_WB[sphere.body].act_point(sphere.p_BC);
+    if (calc_signed_distances(environment_, c, sphere.radius, phi_max_, pairs_) == 0) continue;
+    for (int i = 0; i < nv_; ++i)
+      if (model_.is_ancestor_or_self(model_.body_of_v[i], sphere.body)) active_dofs_[i] = 1;
+  }
   const Scalar h = parameters_.finite_difference_step;
   for (int i = 0; i < nv_; ++i) {
     if (!active_dofs_[i]) continue;  // the contact term does not depend on this DoF
     dv_tmp_.setZero();
     dv_tmp_[i] = h;
     integrate(model_, q, dv_tmp_, q_c_pert_);
+    forward_kinematics(model_, contact_data_, q_c_pert_);
     tau_c_p_.setZero();
-    add_contact_forces(q_c_pert_, v, tau_c_p_, nullptr, nullptr);
+    add_contact_forces(contact_data_, v, tau_c_p_, nullptr, nullptr, nullptr);
     dv_tmp_[i] = -h;
     integrate(model_, q, dv_tmp_, q_c_pert_);
+    forward_kinematics(model_, contact_data_, q_c_pert_);
     tau_c_m_.setZero();
-    add_contact_forces(q_c_pert_, v, tau_c_m_, nullptr, nullptr);
+    add_contact_forces(contact_data_, v, tau_c_m_, nullptr, nullptr, nullptr);
     Dq.col(i) += (tau_c_p_ - tau_c_m_) / (Scalar(2) * h);
   }
 }
@@ -316,7 +303,9 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& va
   // contact forces at knot 0 (reported only; they do not enter the cost)
   if (has_contact_) {
     w_tmp_.setZero();
-    add_contact_forces(q[0], values.v[0], w_tmp_, nullptr, &values.contact_force[0]);
+    forward_kinematics(model_, contact_data_, q[0]);
+    add_contact_forces(contact_data_, values.v[0], w_tmp_, nullptr, nullptr,
+                       &values.contact_force[0]);
   }
   // tracking errors in the tangent space and their Jacobians J_l^{-1}
   for (int t = 0; t <= N_; ++t) {
@@ -421,7 +410,8 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(const Trajectory& q,
     Dq_ = data_.dtau_dq;
     Dv_ = data_.dtau_dv;
     Dv_.diagonal() += model_.damping;
-    if (has_contact_) add_contact_derivatives(q[k], values.v[k], Dq_, Dv_);
+    // compute_rnea_derivatives left data_.X_WB, data_.J at q[k]
+    if (has_contact_) add_contact_derivatives(data_, q[k], values.v[k], Dq_, Dv_);
     const MatrixX<Scalar>& M = data_.M;
     P_ = Dv_ + inv_dt * M;
     T_plus_[t] = Dq_;
