@@ -1,6 +1,15 @@
 // IDTO iteration cost on Achilles (N = 25, dt = 0.05, contact spheres on flat ground):
 // one Gauss-Newton iteration, a warm-started 3-iteration MPC solve, and the iteration with
-// finite-difference partials. Standing reference (q0 of paper-config.yaml at every knot).
+// finite-difference partials (whole tau, or only the contact q-partial). Walking-like
+// reference: the base advances at 0.4 m/s with a 1 cm bob, hips, knees and arms swing in
+// anti-phase with a 0.8 s gait period around q0 of paper-config.yaml.
+//
+// Instruction counts: every timed solve goes through measured_solve(), so
+//   valgrind --tool=callgrind --toggle-collect='*measured_solve*' cimpc_bench_idto ...
+// counts exactly the timed work; divide by the calls of measured_solve.
+
+#include <algorithm>
+#include <cmath>
 
 #include <benchmark/benchmark.h>
 
@@ -21,14 +30,37 @@ Eigen::VectorXd achilles_q0() {
 }
 
 // [HUMANOID] weights of idto-method.md §10.2 in v order, terminal 10x.
-idto::ProblemDefinition standing_problem(int N, double dt) {
+idto::ProblemDefinition walking_problem(int N, double dt) {
   idto::ProblemDefinition p;
   p.num_steps = N;
   p.time_step = dt;
   p.q_init = achilles_q0();
   p.v_init = Eigen::VectorXd::Zero(24);
-  p.q_nom.assign(N + 1, p.q_init);
-  p.v_nom.assign(N + 1, p.v_init);
+  // walking-like nominal: q_nom(t) = q0 + gait offsets, v_nom = finite differences of q_nom
+  const Model& model = bench::achilles().model;
+  const double omega = 2 * M_PI / 0.8, speed = 0.4;
+  const auto nominal = [&](double time) {
+    Eigen::VectorXd q = p.q_init;
+    const double s = std::sin(omega * time), c = std::cos(omega * time);
+    q[4] += speed * time;
+    q[6] += 0.01 * std::cos(2 * omega * time);
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const int leg = 7 + 9 * side, arm = leg + 5;  // q indices (v index + 1)
+      q[leg + 2] += 0.25 * sign * s;                                  // hip pitch
+      q[leg + 3] += 0.3 * std::max(0.0, sign * c);                   // knee lift in swing
+      q[leg + 4] += -0.25 * sign * s - 0.15 * std::max(0.0, sign * c);  // ankle keeps the foot flat
+      q[arm] -= 0.2 * sign * s;                                       // arm counter-swing
+    }
+    return q;
+  };
+  p.q_nom.resize(N + 1);
+  p.v_nom.resize(N + 1);
+  for (int t = 0; t <= N; ++t) p.q_nom[t] = nominal(t * dt);
+  for (int t = 0; t <= N; ++t)
+    p.v_nom[t] = difference(model, nominal(t * dt - dt), p.q_nom[t]) / dt;
+  p.q_init = p.q_nom[0];
+  p.v_init = p.v_nom[0];
   p.Qq.resize(24);
   p.Qv.resize(24);
   p.R.resize(24);
@@ -54,7 +86,9 @@ idto::ProblemDefinition standing_problem(int N, double dt) {
   return p;
 }
 
-idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod derivatives) {
+idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod derivatives,
+                                     idto::ContactDerivativeMethod contact_derivatives =
+                                         idto::ContactDerivativeMethod::kAnalytic) {
   idto::SolverParameters params;
   params.contact.stiffness = 2000;
   params.contact.dissipation_velocity = 0.1;
@@ -63,13 +97,23 @@ idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod deri
   params.contact.stiction_velocity = 0.5;
   params.max_iterations = iterations;
   params.derivatives = derivatives;
+  params.contact_derivatives = contact_derivatives;
   return params;
 }
 
+[[gnu::noinline]] void measured_solve(idto::TrajectoryOptimizer& opt,
+                                     const std::vector<Eigen::VectorXd>& guess,
+                                     idto::Solution& solution, idto::SolverStats& stats) {
+  opt.set_initial_guess(guess);
+  opt.solve(solution, stats);
+}
+
 // Each benchmark iteration: warm start from a converged plan, then `iterations` GN iterations.
-void run(benchmark::State& state, int iterations, idto::DerivativeMethod derivatives) {
+void run(benchmark::State& state, int iterations, idto::DerivativeMethod derivatives,
+         idto::ContactDerivativeMethod contact_derivatives =
+             idto::ContactDerivativeMethod::kAnalytic) {
   const Model& model = bench::achilles().model;
-  const idto::ProblemDefinition problem = standing_problem(25, 0.05);
+  const idto::ProblemDefinition problem = walking_problem(25, 0.05);
   idto::TrajectoryOptimizer warm(model, Environment::flat_ground(), problem,
                                  paper_contact(10, idto::DerivativeMethod::kAnalytic));
   idto::Solution solution;
@@ -78,13 +122,12 @@ void run(benchmark::State& state, int iterations, idto::DerivativeMethod derivat
   const std::vector<Eigen::VectorXd> guess = solution.q;
 
   idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), problem,
-                                paper_contact(iterations, derivatives));
+                                paper_contact(iterations, derivatives, contact_derivatives));
   opt.set_initial_guess(guess);
   opt.solve(solution, stats);  // sizes Solution and SolverStats
   double derivatives_ms = 0, assembly_ms = 0, factorization_ms = 0, count = 0;
   for (auto _ : state) {
-    opt.set_initial_guess(guess);
-    opt.solve(solution, stats);
+    measured_solve(opt, guess, solution, stats);
     benchmark::DoNotOptimize(solution.q.back().data());
     for (const auto& it : stats.iterations) {
       derivatives_ms += it.time_derivatives_ms;
@@ -102,6 +145,9 @@ void BM_IdtoIteration(benchmark::State& state) { run(state, 1, idto::DerivativeM
 void BM_IdtoIterationFiniteDifferences(benchmark::State& state) {
   run(state, 1, idto::DerivativeMethod::kCentralDifferences);
 }
+void BM_IdtoIterationContactFiniteDifferences(benchmark::State& state) {
+  run(state, 1, idto::DerivativeMethod::kAnalytic, idto::ContactDerivativeMethod::kCentralDifferences);
+}
 void BM_MpcSolve(benchmark::State& state) { run(state, 3, idto::DerivativeMethod::kAnalytic); }
 
 }  // namespace
@@ -110,6 +156,10 @@ BENCHMARK(BM_IdtoIteration)->Name("BM_IdtoIteration/achilles_N25")->Unit(benchma
 BENCHMARK(BM_MpcSolve)->Name("BM_MpcSolve/achilles_N25_3it")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IdtoIterationFiniteDifferences)
     ->Name("BM_IdtoIteration/achilles_N25_central_differences")
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK(BM_IdtoIterationContactFiniteDifferences)
+    ->Name("BM_IdtoIteration/achilles_N25_contact_central_differences")
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
