@@ -1,5 +1,5 @@
 // achilles_walk: runs one scenario of the Achilles humanoid in closed loop and writes
-// log.csv, summary.json, velocity.svg and gait.svg into --out. All logic lives in the library
+// log.csv, summary.json, velocity.svg, gait.svg and replay.html into --out. All logic lives in the library
 // (cimpc/sim/closed_loop.hpp); this file parses arguments and writes the outputs.
 
 #include <cstdio>
@@ -9,18 +9,21 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cimpc/io/replay.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/io/walk_output.hpp"
+#include "cimpc/io/walker_yaml.hpp"
 #include "cimpc/sim/closed_loop.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Achilles humanoid walking in the built-in simulator"};
   std::string scenario_name = "walk", controller_name = "proposed", out_dir = "achilles_out";
   std::string urdf = CIMPC_ACHILLES_URDF;
+  std::string config = CIMPC_ACHILLES_CONFIG;
   double duration = -1;
   unsigned seed = 0;
   bool quiet = false;
-  app.add_option("--scenario", scenario_name, "stand|walk|backward|turn|push|heights|terrain")
+  app.add_option("--scenario", scenario_name, "stand|walk|backward|turn|push|terrain|wall|heights")
       ->capture_default_str();
   app.add_option("--controller", controller_name, "hlip, proposed (HLIP + CI-MPC) or mpc (CI-MPC only)")
       ->capture_default_str();
@@ -28,6 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the scenario's random draws")->capture_default_str();
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
+  app.add_option("--config", config,
+                 "settings YAML (every key optional; absent keys keep the paper's values)")
+      ->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
 
@@ -37,7 +43,7 @@ int main(int argc, char** argv) {
     if (duration > 0) scenario.duration = duration;
     scenario.seed = seed;
     const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
-    const cimpc::sim::WalkerParameters params = cimpc::sim::WalkerParameters::paper_defaults();
+    const cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(config);
     std::filesystem::create_directories(out_dir);
     int last_percent = -1;
     auto progress = [&](double t) {
@@ -56,11 +62,24 @@ int main(int argc, char** argv) {
     cimpc::io::write_velocity_plot_svg(out_dir + "/velocity.svg", run);
     cimpc::io::write_gait_diagram_svg(out_dir + "/gait.svg", run);
     const auto& s = run.summary;
+    // the replay inlines the three.js bundle that scripts/setup.sh builds when npm is there
+    cimpc::io::ReplayOptions replay;
+    replay.three_js_path = CIMPC_REPLAY_JS;
+    replay.title = "achilles_walk: " + scenario_name + " / " + controller_name;
+    replay.subtitle = std::string(s.fell ? "FELL" : "ok") + " after " + std::to_string(s.duration_s) + " s";
+    std::string replay_name = ",replay.html";
+    if (std::filesystem::exists(replay.three_js_path)) {
+      cimpc::io::write_replay_html(out_dir + "/replay.html", model, scenario.environment, run, replay);
+    } else {
+      replay_name.clear();
+      std::fprintf(stderr, "achilles_walk: no replay.html: %s is missing (bash tools/replay/build.sh; needs node and npm)\n",
+                   CIMPC_REPLAY_JS);
+    }
     std::printf("%s/%s: %s after %.2f s, distance %.2f m, |vx error| %.3f m/s (hold), heel-first %.2f, "
-                "real-time factor %.1f\nwrote %s/{log.csv,summary.json,velocity.svg,gait.svg}\n",
+                "real-time factor %.1f\nwrote %s/{log.csv,summary.json,velocity.svg,gait.svg%s}\n",
                 scenario_name.c_str(), controller_name.c_str(), s.fell ? "FELL" : "ok", s.duration_s,
                 s.distance_m, s.mean_abs_vx_error_hold, s.heel_first_fraction, s.real_time_factor,
-                out_dir.c_str());
+                out_dir.c_str(), replay_name.c_str());
     if (s.fell) std::printf("reason: %s\n", s.failure.c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/io/walk_output.hpp"
+#include "cimpc/io/walker_yaml.hpp"
 #include "cimpc/sim/closed_loop.hpp"
 
 using namespace cimpc;
@@ -88,4 +89,77 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
   const sim::Scenario push = sim::make_scenario("push");
   CHECK(push.push_force_at(7.1, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
   CHECK(push.push_force_at(7.3, 24).norm() == 0.0);
+}
+
+TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults", "[closed_loop][yaml]") {
+  const sim::WalkerParameters file =
+      io::load_walker_parameters(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/walker.yaml");
+  const sim::WalkerParameters code = sim::WalkerParameters::paper_defaults();
+  CHECK(file.kp == code.kp);
+  CHECK(file.kd == code.kd);
+  CHECK((file.q_standing - code.q_standing).norm() < 1e-15);
+  CHECK(file.simulator.time_step == code.simulator.time_step);
+  CHECK(file.simulator.contact_stiffness == code.simulator.contact_stiffness);
+  CHECK(file.simulator.friction_coefficient == code.simulator.friction_coefficient);
+  CHECK(file.mpc.num_steps == code.mpc.num_steps);
+  CHECK(file.mpc.time_step == code.mpc.time_step);
+  CHECK(file.mpc.iterations == code.mpc.iterations);
+  CHECK(file.mpc.replan_period == code.mpc.replan_period);
+  CHECK(file.mpc.Qq == code.mpc.Qq);
+  CHECK(file.mpc.Qv == code.mpc.Qv);
+  CHECK(file.mpc.R == code.mpc.R);
+  CHECK(file.mpc.Qf_q == code.mpc.Qf_q);
+  CHECK(file.mpc.Qf_v == code.mpc.Qf_v);
+  CHECK(file.mpc.solver.trust_region_initial == code.mpc.solver.trust_region_initial);
+  CHECK(file.mpc.solver.equality_constraints == code.mpc.solver.equality_constraints);
+  CHECK(file.mpc.solver.max_iterations == 3);
+  CHECK(file.mpc.solver.contact.stiffness == code.mpc.solver.contact.stiffness);
+  CHECK(file.mpc.solver.contact.smoothing == code.mpc.solver.contact.smoothing);
+  CHECK(file.mpc.solver.contact.stiction_velocity == code.mpc.solver.contact.stiction_velocity);
+  const auto& h = file.reference.hlip;
+  CHECK(h.hlip.t_ssp == code.reference.hlip.hlip.t_ssp);
+  CHECK(file.gait.t_ssp == code.gait.t_ssp);
+  CHECK(h.swing.apex_height == code.reference.hlip.swing.apex_height);
+  CHECK(h.hip_bias == code.reference.hlip.hip_bias);
+  CHECK(h.step_limits.ux_max == code.reference.hlip.step_limits.ux_max);
+  CHECK(h.command_limits.wz_max == Approx(code.reference.hlip.command_limits.wz_max));
+  CHECK(h.command_limits.z0_max == code.reference.hlip.command_limits.z0_max);
+  CHECK(file.reference.blend.rho1 == code.reference.blend.rho1);
+  CHECK(file.reference.blend.wz_base_threshold == Approx(code.reference.blend.wz_base_threshold));
+  CHECK(file.plan_turns == code.plan_turns);
+  CHECK(file.heading_gain == code.heading_gain);
+}
+
+TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][errors]") {
+  const auto read = [](const std::string& text) {
+    return io::read_walker_parameters(io::load_yaml_string(text, "walker.yaml"));
+  };
+  CHECK_THROWS_WITH(read("mpc:\n  num_step: 20\n"), Catch::Contains("unknown key 'num_step'"));
+  CHECK_THROWS_WITH(read("pd:\n  kp_leg: [1, 2, 3]\n"), Catch::Contains("kp_leg"));
+  CHECK_THROWS_WITH(read("hlip:\n  t_ssp: -0.3\n"), Catch::Contains("t_ssp"));
+  CHECK_THROWS_WITH(read("mpc:\n  Qq: [1, .nan]\n"), Catch::Contains("Qq"));
+  CHECK_THROWS_WITH(read("mpc:\n  solver:\n    method: newton\n"), Catch::Contains("method"));
+  CHECK_THROWS_WITH(read("walker:\n  heading_gain: -1\n"), Catch::Contains("heading_gain"));
+  CHECK_THROWS_AS(read("simulator: [1, 2"), YamlError);
+  // a partial file changes only what it names
+  const sim::WalkerParameters p = read("mpc:\n  iterations: 5\nwalker:\n  plan_turns: false\n");
+  CHECK(p.mpc.iterations == 5);
+  CHECK(p.mpc.solver.max_iterations == 5);
+  CHECK_FALSE(p.plan_turns);
+  CHECK(p.mpc.num_steps == 25);
+}
+
+TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[closed_loop]") {
+  const sim::Scenario wall = sim::make_scenario("wall");
+  REQUIRE(wall.environment.boxes.size() == 1);
+  REQUIRE(wall.controller_environment.boxes.size() == 1);
+  // inner faces at y = 0.45 (simulator) and 0.40 (MPC)
+  CHECK(wall.environment.boxes[0].p_WO.y() - wall.environment.boxes[0].half_extents.y() == Approx(0.45));
+  CHECK(wall.controller_environment.boxes[0].p_WO.y() -
+            wall.controller_environment.boxes[0].half_extents.y() == Approx(0.40));
+  CHECK(wall.push_force_at(2.05, 24).segment<3>(3).isApprox(Eigen::Vector3d(0, 85, 0)));
+  // the terrain bumps stay unknown to the MPC
+  const sim::Scenario terrain = sim::make_scenario("terrain");
+  CHECK(terrain.environment.spheres.size() == 40);
+  CHECK(terrain.controller_environment.spheres.empty());
 }

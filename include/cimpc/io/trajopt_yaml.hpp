@@ -196,6 +196,20 @@ inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefi
 
 namespace cimpc::io {
 
+/// Overwrites the fields of `solver` given in the mapping `node` (every SolverParameters field
+/// by name, contact parameters under 'contact'), then validates. Shared by every config file
+/// that embeds solver settings. @throws cimpc::YamlError naming file, line and key
+inline void read_solver_parameters(const YamlNode& node, idto::SolverParameters& solver) {
+  ::cimpc::internal::trajopt::read_solver(
+      node.as_map({"method", "derivatives", "max_iterations", "max_linesearch_iterations",
+                   "armijo_c", "trust_region_initial", "trust_region_max", "scaling",
+                   "scaling_method", "equality_constraints", "check_convergence",
+                   "cost_reduction_abs_tol", "cost_reduction_rel_tol", "gradient_abs_tol",
+                   "gradient_rel_tol", "step_abs_tol", "step_rel_tol", "finite_difference_step",
+                   "num_threads", "contact"}),
+      solver);
+}
+
 /// Reads a problem document; `source` is the file name (relative paths are resolved from its
 /// folder). @throws cimpc::YamlError naming file, line and key; URDF errors are reported as
 /// YamlError at the 'urdf' key with the URDF loader's message.
@@ -223,17 +237,7 @@ inline TrajoptConfig read_trajopt(const YamlNode& root) {
   read_problem(top.get_map("problem", {"N", "dt", "q_init", "v_init", "nominal", "Qq", "Qv", "R",
                                        "Qf_q", "Qf_v", "unactuated_dofs"}),
                config.model, config.problem);
-  if (auto solver = top.find("solver")) {
-    read_solver(solver->as_map({"method", "derivatives", "max_iterations",
-                                "max_linesearch_iterations", "armijo_c", "trust_region_initial",
-                                "trust_region_max", "scaling", "scaling_method",
-                                "equality_constraints", "check_convergence",
-                                "cost_reduction_abs_tol", "cost_reduction_rel_tol",
-                                "gradient_abs_tol", "gradient_rel_tol", "step_abs_tol",
-                                "step_rel_tol", "finite_difference_step", "num_threads",
-                                "contact"}),
-                config.solver);
-  }
+  if (auto solver = top.find("solver")) read_solver_parameters(*solver, config.solver);
   config.initial_guess = top.get_enum<InitialGuess>(
       "initial_guess", {{"initial", InitialGuess::kInitial},
                         {"nominal", InitialGuess::kNominal},

@@ -576,9 +576,9 @@ namespace cimpc::io {
 
 inline Model load_urdf_string(const std::string& xml, const UrdfOptions& options,
                               const std::string& source_name) {
-  const internal::urdf::Reporter rep(source_name);
-  const internal::urdf::Document doc = internal::urdf::parse_document(rep, xml);
-  return internal::urdf::Builder(rep, doc, options).build();
+  const ::cimpc::internal::urdf::Reporter rep(source_name);
+  const ::cimpc::internal::urdf::Document doc = ::cimpc::internal::urdf::parse_document(rep, xml);
+  return ::cimpc::internal::urdf::Builder(rep, doc, options).build();
 }
 
 inline Model load_urdf(const std::string& path, const UrdfOptions& options) {

@@ -264,8 +264,8 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       problem.Qf_v = params.mpc.Qf_v;
       idto::SolverParameters solver = params.mpc.solver;
       solver.max_iterations = params.mpc.iterations;
-      optimizer = std::make_unique<idto::TrajectoryOptimizer>(mpc_model, Environment::flat_ground(),
-                                                              problem, solver);
+      optimizer = std::make_unique<idto::TrajectoryOptimizer>(
+          mpc_model, scenario.controller_environment, problem, solver);
       for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
     } else {
       optimizer->set_initial_state(q, v);

@@ -32,7 +32,10 @@ struct Scenario {
   double duration = 10.0;                 ///< [s]
   std::vector<CommandKeyframe> commands;  ///< sorted by time, at least one
   std::vector<Push> pushes;
-  Environment environment = Environment::flat_ground();
+  Environment environment = Environment::flat_ground();  ///< what the simulator has
+  /// What the MPC's contact model knows (§10.4): never the terrain bumps; a wall, if any, as
+  /// given here.
+  Environment controller_environment = Environment::flat_ground();
   double link_mass_scale = 1.0;       ///< every body's mass and inertia times this
   double state_noise_std = 0.0;       ///< std of the Gaussian noise on the controller's state copy
   unsigned seed = 0;
@@ -75,6 +78,7 @@ struct Scenario {
     if (!(link_mass_scale > 0)) throw ConfigError("scenario '" + name + "': link_mass_scale must be > 0");
     if (!(state_noise_std >= 0)) throw ConfigError("scenario '" + name + "': state_noise_std must be >= 0");
     environment.validate();
+    controller_environment.validate();
   }
 };
 
@@ -109,6 +113,7 @@ inline CommandKeyframe keyframe(double t, double vx, double vy = 0.0, double wz 
 ///   push     walking at 0.5 m/s, (50, -50, 0) N on the base for 0.2 s in the hold phase
 ///   heights  walking at 0.3 m/s with z0 = 0.62 m, then z0 = 0.50 m
 ///   terrain  the walk profile at 0.3 m/s over scattered low spheres
+///   wall     standing 0.45 m right of a wall, pushed toward it with 85 N for 0.1 s at 2 s
 inline Scenario make_scenario(const std::string& name) {
   using internal::keyframe;
   Scenario s;
@@ -162,9 +167,22 @@ inline Scenario make_scenario(const std::string& name) {
       bump.name = "bump" + std::to_string(i);
       s.environment.spheres.push_back(bump);
     }
+  } else if (name == "wall") {
+    // §13.8: 1.0 (x) x 0.1 (y) x 0.7 (z) m box centred at (0, 0.5, 0.35), friction 0.7; in the
+    // MPC's model 0.2 m thick, so its inner face is 5 cm closer (0.40 m instead of 0.45 m)
+    s.duration = 5.0;
+    s.commands = {keyframe(0.0, 0.0)};
+    s.pushes = {Push{2.0, 0.1, Eigen::Vector3d(0.0, 85.0, 0.0)}};
+    Box wall;
+    wall.p_WO = Eigen::Vector3d(0.0, 0.5, 0.35);
+    wall.half_extents = Eigen::Vector3d(0.5, 0.05, 0.35);
+    wall.name = "wall";
+    s.environment.boxes.push_back(wall);
+    wall.half_extents.y() = 0.1;
+    s.controller_environment.boxes.push_back(wall);
   } else {
     throw ConfigError("unknown scenario '" + name +
-                      "' (expected stand, walk, backward, turn, push, heights or terrain)");
+                      "' (expected stand, walk, backward, turn, push, heights, terrain or wall)");
   }
   return s;
 }

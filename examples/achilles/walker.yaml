@@ -1,0 +1,83 @@
+# Settings of achilles_walk (all of them): the paper's values (its parameter file, commit 09dd4e3,
+# and hlip-reference.md §10-§12), written for cimpc. `achilles_walk --config FILE` reads a file
+# like this one; absent keys keep these values, unknown keys are errors. Schema: docs/walker.md.
+
+simulator:                  # the built-in simulator (its own contact model, not the MPC's)
+  time_step: 0.001          # [s] 1 kHz
+  contact_stiffness: 50000  # [N/m] per sphere
+  contact_damping: 500      # [N s/m] per sphere, implicit
+  friction_coefficient: 0.82  # Drake's combined 0.7 / 1.0
+  max_penetration: 0.05     # [m] deeper stops the run
+  contact_iterations: 50    # projected Gauss-Seidel sweeps
+  contact_tolerance: 1.0e-10
+  joint_damping: true
+  torque_limits: true       # URDF efforts: 35 N m legs and shoulder pitch, 9 N m the others
+
+pd:                         # joint PD at the simulator rate, on the MPC plan (§11.1)
+  kp_leg: [800, 800, 800, 900, 150]   # hip yaw, hip roll, hip pitch, knee, ankle
+  kd_leg: [10, 10, 10, 10, 1]
+  kp_arm: [100, 100, 100, 100]        # shoulder pitch, roll, yaw, elbow
+  kd_arm: [5, 5, 5, 5]
+
+# standing configuration q0: quaternion (w x y z), base position, left leg, left arm, right leg,
+# right arm (the paper's, rounded to 1e-4; the quaternion is normalized on reading)
+q_standing: [1.0, 0.0, 0.0031, 0.0, 0.0, 0.0, 0.9501,
+             0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,
+             0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0]
+
+mpc:                        # the CI-MPC (IDTO), Table III of the paper
+  num_steps: 25             # N
+  time_step: 0.05           # [s] dt
+  iterations: 3             # Gauss-Newton iterations per solve
+  replan_period: 0.02       # [s] of simulated time: 50 Hz
+  # per velocity coordinate: base rotation (3), base position (3), left leg (5), left arm (4),
+  # right leg (5), right arm (4). The paper's 4.0 on the four quaternion entries acts on the
+  # rotation vector as 4 / 4 = 1.0.
+  Qq: [1.0, 1.0, 1.0,  1.0, 1.0, 1.0,
+       0.4, 0.4, 0.4, 0.3, 0.8,  0.1, 0.1, 0.01, 0.01,
+       0.4, 0.4, 0.4, 0.3, 0.8,  0.1, 0.1, 0.01, 0.01]
+  Qv: [0.4, 0.4, 0.4,  0.1, 0.1, 0.1,
+       0.03, 0.03, 0.03, 0.03, 0.08,  0.01, 0.01, 0.001, 0.003,
+       0.03, 0.03, 0.03, 0.03, 0.08,  0.01, 0.01, 0.001, 0.003]
+  R: [100, 100, 100,  100, 100, 100,
+      0.001, 0.001, 0.001, 0.001, 0.0005,  0.005, 0.005, 0.005, 0.005,
+      0.001, 0.001, 0.001, 0.001, 0.0005,  0.005, 0.005, 0.005, 0.005]
+  Qf_q_scaling: 10.0        # terminal weights = scaling x running weights
+  Qf_v_scaling: 10.0
+  solver:                   # idto::SolverParameters (docs/trajopt.md lists every key)
+    trust_region_initial: 10.0   # Delta0
+    trust_region_max: 100000     # Delta_max
+    scaling: true
+    equality_constraints: false  # base forces are only penalized (R = 100)
+    contact:                     # the MPC's smooth compliant contact (§10.4)
+      stiffness: 2000            # [N/m]
+      smoothing: 0.008           # [m]
+      dissipation_velocity: 0.1  # [m/s]
+      friction_coefficient: 0.5
+      stiction_velocity: 0.5     # [m/s]
+
+hlip:                       # reduced-order model and reference generator (HLIP block)
+  t_ssp: 0.35               # [s] single-support duration (T_DSP = 0)
+  gravity: 9.81
+  z_apex: 0.08              # [m] swing apex height
+  z_foot_offset: 0.0        # [m]
+  bezier_order: 7           # 5 or 7
+  hip_bias: 0.3             # [m] foot-to-foot lateral distance
+  ux_max: 0.6               # [m] step length limits
+  uy_max: 0.4
+  vx_max: 0.7               # [m/s] command limits
+  vy_max: 0.3
+  wz_max_deg: 35            # [deg/s]
+  z_com_lower: 0.45         # [m]
+  z_com_upper: 0.62
+  vx_base_threshold: 0.5    # blend: measured-velocity thresholds
+  vy_base_threshold: 0.4
+  wz_base_threshold_deg: 20
+  blend_rho1: 5.0           # alpha(phi) = 0.5 tanh(rho1 (phi - rho2)) + 0.5
+  blend_rho2: 0.5
+
+walker:                     # cimpc's additions to the paper's controller
+  plan_turns: true          # footholds and base follow the yaw-rate command
+  heading_gain: 1.0         # [1/s] heading hold on the integrated yaw-rate command
+  fall_height: 0.1          # [m] torso origin below this is a fall
+  log_period: 0.01          # [s] between rows of log.csv

@@ -1,0 +1,179 @@
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "cimpc/io/trajopt_yaml.hpp"
+#include "cimpc/io/yaml.hpp"
+#include "cimpc/sim/closed_loop.hpp"
+
+/// The Achilles walker's settings file (examples/achilles/walker.yaml holds every key with the
+/// paper's values). Every block and key is optional: what is absent keeps the value of
+/// sim::WalkerParameters::paper_defaults(); unknown keys are errors naming the key. Schema in
+/// docs/walker.md.
+
+namespace cimpc::internal::walker_yaml {
+
+using io::YamlMap;
+using io::YamlNode;
+
+// A 5-vector per leg (hip yaw, hip roll, hip pitch, knee, ankle) and a 4-vector per arm
+// (shoulder pitch, roll, yaw, elbow), the same on both sides, into a 24-vector by velocity index.
+inline void set_limb_entries(Eigen::VectorXd& by_v, const Eigen::VectorXd& leg,
+                             const Eigen::VectorXd& arm) {
+  for (int side = 0; side < 2; ++side) {
+    const int first = 6 + 9 * side;
+    by_v.segment(first, 5) = leg;
+    by_v.segment(first + 5, 4) = arm;
+  }
+}
+
+inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
+  s.time_step = m.get<double>("time_step", s.time_step);
+  s.contact_stiffness = m.get<double>("contact_stiffness", s.contact_stiffness);
+  s.contact_damping = m.get<double>("contact_damping", s.contact_damping);
+  s.friction_coefficient = m.get<double>("friction_coefficient", s.friction_coefficient);
+  s.max_penetration = m.get<double>("max_penetration", s.max_penetration);
+  s.contact_iterations = m.get<int>("contact_iterations", s.contact_iterations);
+  s.contact_tolerance = m.get<double>("contact_tolerance", s.contact_tolerance);
+  s.joint_damping = m.get<bool>("joint_damping", s.joint_damping);
+  s.torque_limits = m.get<bool>("torque_limits", s.torque_limits);
+  try {
+    s.validate();
+  } catch (const ConfigError& e) {
+    m.node().throw_error(std::string("'simulator': ") + e.what());
+  }
+}
+
+inline void read_pd(const YamlMap& m, sim::WalkerParameters& p) {
+  const auto limb = [&](const char* leg_key, const char* arm_key, Eigen::VectorXd& by_v) {
+    Eigen::VectorXd leg = by_v.segment(6, 5), arm = by_v.segment(11, 4);
+    if (m.has(leg_key)) leg = m.get_vector(leg_key, 5);
+    if (m.has(arm_key)) arm = m.get_vector(arm_key, 4);
+    if ((leg.array() < 0).any()) m.fail(leg_key, "gains must be >= 0");
+    if ((arm.array() < 0).any()) m.fail(arm_key, "gains must be >= 0");
+    set_limb_entries(by_v, leg, arm);
+  };
+  limb("kp_leg", "kp_arm", p.kp);
+  limb("kd_leg", "kd_arm", p.kd);
+}
+
+inline void read_mpc(const YamlMap& m, sim::MpcParameters& mpc) {
+  mpc.num_steps = m.get<int>("num_steps", mpc.num_steps);
+  if (mpc.num_steps < 1) m.fail("num_steps", "must be >= 1");
+  mpc.time_step = m.get<double>("time_step", mpc.time_step);
+  if (!(mpc.time_step > 0)) m.fail("time_step", "must be > 0");
+  mpc.iterations = m.get<int>("iterations", mpc.iterations);
+  if (mpc.iterations < 1) m.fail("iterations", "must be >= 1");
+  mpc.replan_period = m.get<double>("replan_period", mpc.replan_period);
+  if (!(mpc.replan_period > 0)) m.fail("replan_period", "must be > 0");
+  const auto weight = [&](const char* key, Eigen::VectorXd& w) {
+    if (!m.has(key)) return;
+    w = m.get_vector(key, 24);
+    if ((w.array() < 0).any()) m.fail(key, "weights must be >= 0");
+  };
+  weight("Qq", mpc.Qq);
+  weight("Qv", mpc.Qv);
+  weight("R", mpc.R);
+  // the paper's terminal weights are the running ones scaled (MPC.Qf_q_scaling)
+  const double qf_q = m.get<double>("Qf_q_scaling", 10.0);
+  const double qf_v = m.get<double>("Qf_v_scaling", 10.0);
+  if (!(qf_q >= 0)) m.fail("Qf_q_scaling", "must be >= 0");
+  if (!(qf_v >= 0)) m.fail("Qf_v_scaling", "must be >= 0");
+  mpc.Qf_q = qf_q * mpc.Qq;
+  mpc.Qf_v = qf_v * mpc.Qv;
+  if (auto solver = m.find("solver")) io::read_solver_parameters(*solver, mpc.solver);
+  mpc.solver.max_iterations = mpc.iterations;
+}
+
+inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
+  hlip::Hlip3dParameters& h = p.reference.hlip;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  h.hlip.t_ssp = m.get<double>("t_ssp", h.hlip.t_ssp);
+  if (!(h.hlip.t_ssp > 0)) m.fail("t_ssp", "must be > 0");
+  p.gait.t_ssp = h.hlip.t_ssp;  // one step duration for the clock and the planner
+  h.hlip.gravity = m.get<double>("gravity", h.hlip.gravity);
+  h.swing.apex_height = m.get<double>("z_apex", h.swing.apex_height);
+  h.swing.ground_offset = m.get<double>("z_foot_offset", h.swing.ground_offset);
+  h.swing.bezier_order = m.get<int>("bezier_order", h.swing.bezier_order);
+  if (h.swing.bezier_order != 5 && h.swing.bezier_order != 7) m.fail("bezier_order", "must be 5 or 7");
+  h.hip_bias = m.get<double>("hip_bias", h.hip_bias);
+  h.step_limits.ux_max = m.get<double>("ux_max", h.step_limits.ux_max);
+  h.step_limits.uy_max = m.get<double>("uy_max", h.step_limits.uy_max);
+  h.command_limits.vx_max = m.get<double>("vx_max", h.command_limits.vx_max);
+  h.command_limits.vy_max = m.get<double>("vy_max", h.command_limits.vy_max);
+  h.command_limits.wz_max = kDeg * m.get<double>("wz_max_deg", h.command_limits.wz_max / kDeg);
+  h.command_limits.z0_min = m.get<double>("z_com_lower", h.command_limits.z0_min);
+  h.command_limits.z0_max = m.get<double>("z_com_upper", h.command_limits.z0_max);
+  if (!(h.command_limits.z0_min > 0 && h.command_limits.z0_min <= h.command_limits.z0_max))
+    m.fail("z_com_lower", "must be > 0 and <= z_com_upper");
+  // the blend normalizes by the same command limits
+  hlip::BlendParameters& b = p.reference.blend;
+  b.vx_max = h.command_limits.vx_max;
+  b.vy_max = h.command_limits.vy_max;
+  b.wz_max = h.command_limits.wz_max;
+  b.z0_min = h.command_limits.z0_min;
+  b.vx_base_threshold = m.get<double>("vx_base_threshold", b.vx_base_threshold);
+  b.vy_base_threshold = m.get<double>("vy_base_threshold", b.vy_base_threshold);
+  b.wz_base_threshold = kDeg * m.get<double>("wz_base_threshold_deg", b.wz_base_threshold / kDeg);
+  b.rho1 = m.get<double>("blend_rho1", b.rho1);
+  b.rho2 = m.get<double>("blend_rho2", b.rho2);
+}
+
+}  // namespace cimpc::internal::walker_yaml
+
+namespace cimpc::io {
+
+/// Reads a walker settings document over the paper's defaults.
+/// @throws cimpc::YamlError naming file, line and key
+inline sim::WalkerParameters read_walker_parameters(const YamlNode& root) {
+  using namespace cimpc::internal::walker_yaml;
+  sim::WalkerParameters p = sim::WalkerParameters::paper_defaults();
+  const YamlMap top = root.as_map({"simulator", "pd", "q_standing", "mpc", "hlip", "walker"});
+  if (auto n = top.find("simulator")) {
+    read_simulator(n->as_map({"time_step", "contact_stiffness", "contact_damping",
+                              "friction_coefficient", "max_penetration", "contact_iterations",
+                              "contact_tolerance", "joint_damping", "torque_limits"}),
+                   p.simulator);
+  }
+  if (auto n = top.find("pd")) read_pd(n->as_map({"kp_leg", "kd_leg", "kp_arm", "kd_arm"}), p);
+  if (top.has("q_standing")) {
+    p.q_standing = top.get_vector("q_standing", 25);
+    const double norm = p.q_standing.head<4>().norm();
+    // the paper's q0 is rounded to 1e-4: accept a nearly unit quaternion and normalize it
+    if (!(std::abs(norm - 1.0) < 1e-3)) top.fail("q_standing", "base quaternion is not unit");
+    p.q_standing.head<4>() /= norm;
+  }
+  if (auto n = top.find("mpc")) {
+    read_mpc(n->as_map({"num_steps", "time_step", "iterations", "replan_period", "Qq", "Qv", "R",
+                        "Qf_q_scaling", "Qf_v_scaling", "solver"}),
+             p.mpc);
+  }
+  if (auto n = top.find("hlip")) {
+    read_hlip(n->as_map({"t_ssp", "gravity", "z_apex", "z_foot_offset", "bezier_order",
+                         "hip_bias", "ux_max", "uy_max", "vx_max", "vy_max", "wz_max_deg",
+                         "z_com_lower", "z_com_upper", "vx_base_threshold",
+                         "vy_base_threshold", "wz_base_threshold_deg", "blend_rho1",
+                         "blend_rho2"}),
+              p);
+  }
+  if (auto n = top.find("walker")) {
+    const YamlMap w = n->as_map({"plan_turns", "heading_gain", "fall_height", "log_period"});
+    p.plan_turns = w.get<bool>("plan_turns", p.plan_turns);
+    p.heading_gain = w.get<double>("heading_gain", p.heading_gain);
+    if (!(p.heading_gain >= 0)) w.fail("heading_gain", "must be >= 0");
+    p.fall_height = w.get<double>("fall_height", p.fall_height);
+    p.log_period = w.get<double>("log_period", p.log_period);
+    if (!(p.log_period > 0)) w.fail("log_period", "must be > 0");
+  }
+  return p;
+}
+
+inline sim::WalkerParameters load_walker_parameters(const std::string& path) {
+  return read_walker_parameters(load_yaml_file(path));
+}
+
+}  // namespace cimpc::io
