@@ -275,9 +275,11 @@ class ConstrainedStepTpl {
     return solver.compute(matrix);
   }
 
-  // assemble the time-interleaved KKT matrix, z_c = [x_c; lambda_{c-1}]
+  // assemble the time-interleaved KKT matrix, z_c = [x_c; lambda_{c-1}]. The blocks that stay
+  // zero (the multiplier columns of A and B, the multiplier rows outside [0, m), the
+  // multiplier-multiplier block) are zeroed once by the constructor of kkt_ and never
+  // written, so only the H and J parts are copied here.
   Eigen::ComputationInfo factorize_banded_kkt(const Matrix& H, const Jacobian& J) {
-    kkt_.set_zero();
     for (int c = 0; c < n_; ++c) {
       kkt_.C(c).topLeftCorner(bs_, bs_) = H.C(c);
       if (c >= 1) kkt_.B(c).topLeftCorner(bs_, bs_) = H.B(c);

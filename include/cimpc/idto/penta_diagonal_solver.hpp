@@ -42,8 +42,9 @@ using FactorizationDamping = FactorizationDampingTpl<double>;
 /// Recurrences for block row i, with V_{i,k} = L_{i,k} S stored for k < i:
 ///   V_{i,i-2} = A_i L_{i-2,i-2}^{-T}
 ///   V_{i,i-1} = (B_i - V_{i,i-2} S V_{i-1,i-2}^T) L_{i-1,i-1}^{-T}
-///   L_{i,i} S_i L_{i,i}^T = C_i + mu I_+ - V_{i,i-2} S V_{i,i-2}^T - V_{i,i-1} S V_{i,i-1}^T.
-/// Cost: about 8 bs^3 flops per block row for the factorization and 10 bs^2 per block row and
+///   L_{i,i} S_i L_{i,i}^T = C_i + mu I_+ - V_{i,i-2} S V_{i,i-2}^T - V_{i,i-1} S V_{i,i-1}^T
+/// (the last two as symmetric rank-k updates of the lower triangle only).
+/// Cost: about 6 bs^3 flops per block row for the factorization and 10 bs^2 per block row and
 /// right-hand side for a solve; storage 3 n bs^2. All storage is allocated by the constructor;
 /// compute() and solve_in_place() do not allocate.
 ///
@@ -106,6 +107,7 @@ class PentaDiagonalSolverTpl {
  private:
   Eigen::ComputationInfo factorize(const Matrix& H, Scalar mu);
   FactorizationFailure factorize_diagonal_block(BlockMatrix& G) const;
+  void subtract_signed_gram(BlockMatrix& G, const BlockMatrix& X) const;
   void subtract_signed_product(BlockMatrix& G, const BlockMatrix& X, const BlockMatrix& Y) const;
 
   int num_block_rows_;

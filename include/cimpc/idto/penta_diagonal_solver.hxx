@@ -117,7 +117,7 @@ Eigen::ComputationInfo PentaDiagonalSolverTpl<Scalar, BlockSize>::factorize(cons
       V_sub2_[i] = H.A(i);
       L_diag_[i - 2].template triangularView<Eigen::Lower>().transpose().template solveInPlace<
           Eigen::OnTheRight>(V_sub2_[i]);
-      subtract_signed_product(G, V_sub2_[i], V_sub2_[i]);
+      subtract_signed_gram(G, V_sub2_[i]);
     }
     // V_{i,i-1} = (B_i - V_{i,i-2} S V_{i-1,i-2}^T) L_{i-1,i-1}^{-T};  G -= V_{i,i-1} S V_{i,i-1}^T
     if (i >= 1) {
@@ -125,7 +125,7 @@ Eigen::ComputationInfo PentaDiagonalSolverTpl<Scalar, BlockSize>::factorize(cons
       if (i >= 2) subtract_signed_product(V_sub1_[i], V_sub2_[i], V_sub1_[i - 1]);
       L_diag_[i - 1].template triangularView<Eigen::Lower>().transpose().template solveInPlace<
           Eigen::OnTheRight>(V_sub1_[i]);
-      subtract_signed_product(G, V_sub1_[i], V_sub1_[i]);
+      subtract_signed_gram(G, V_sub1_[i]);
     }
     // G = L_ii S_i L_ii^T
     failure_ = factorize_diagonal_block(G);
@@ -161,6 +161,22 @@ FactorizationFailure PentaDiagonalSolverTpl<Scalar, BlockSize>::factorize_diagon
     G22 = -G22;
   }
   return internal::cholesky_lower_in_place(G22);
+}
+
+template <typename Scalar, int BlockSize>
+void PentaDiagonalSolverTpl<Scalar, BlockSize>::subtract_signed_gram(BlockMatrix& G,
+                                                                     const BlockMatrix& X) const {
+  // lower triangle of G -= X S X^T (symmetric rank-k updates: half the flops of the full
+  // product; the factorization reads only the lower triangle of the diagonal blocks)
+  auto G_lower = G.template selfadjointView<Eigen::Lower>();
+  if (num_negative_ == 0) {
+    G_lower.rankUpdate(X, Scalar(-1));
+    return;
+  }
+  const int np = block_size_ - num_negative_;
+  const int nn = num_negative_;
+  if (np > 0) G_lower.rankUpdate(X.leftCols(np), Scalar(-1));
+  G_lower.rankUpdate(X.rightCols(nn), Scalar(1));
 }
 
 template <typename Scalar, int BlockSize>

@@ -261,7 +261,10 @@ class TrajectoryOptimizerTpl {
 
   // partials and assembled quantities
   std::vector<MatrixX<Scalar>> T_plus_, T_zero_, T_minus_;
-  MatrixX<Scalar> Dq_, Dv_, P_, WT_;
+  MatrixX<Scalar> Dq_, Dv_, P_;
+  MatrixX<Scalar> U_;     // sqrt(W) [T- T0 T+] of one knot, nv x 3 nv (assembly)
+  MatrixX<Scalar> gram_;  // U^T U, lower triangle, 3 nv x 3 nv (assembly)
+  VectorX<Scalar> sqrt_w_;
   VectorX<Scalar> g_;
   Hessian H_;
   Hessian H_scaled_;

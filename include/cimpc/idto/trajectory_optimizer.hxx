@@ -106,7 +106,9 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
   Dq_ = zero;
   Dv_ = zero;
   P_ = zero;
-  WT_ = zero;
+  U_ = MatrixX<Scalar>::Zero(nv_, 3 * nv_);
+  gram_ = MatrixX<Scalar>::Zero(3 * nv_, 3 * nv_);
+  sqrt_w_ = VectorX<Scalar>::Zero(nv_);
   g_ = VectorX<Scalar>::Zero(n * nv_);
   D_ = VectorX<Scalar>::Ones(n * nv_);
   g_scaled_ = g_;
@@ -519,29 +521,47 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(const Values& values) {
       add_map_gram(inv_dt, R0, -inv_dt, Rm, w_tmp_, H_.B(t));
     }
   }
-  // generalized forces, t = 0..N-1: T+ on q_{t+1}, T0 on q_t, T- on q_{t-1}
+  // generalized forces, t = 0..N-1: T+ on q_{t+1}, T0 on q_t, T- on q_{t-1}. With
+  // U = sqrt(W) [T- T0 T+] (the blocks present at t), the six Hessian blocks of knot t are the
+  // lower block triangle of U^T U: one symmetric rank-nv update of a (3 nv)^2 scratch instead
+  // of six dense products (C blocks: lower triangle only, mirrored below).
   w_tmp_ = Scalar(2) * dt_ * p.R;
+  sqrt_w_ = w_tmp_.cwiseSqrt();
   for (int t = 0; t < N_; ++t) {
     dv_tmp_ = w_tmp_.cwiseProduct(values.tau[t]);
     const MatrixX<Scalar>& Tp = T_plus_[t];
     const MatrixX<Scalar>& T0 = T_zero_[t];
     const MatrixX<Scalar>& Tm = T_minus_[t];
     g_.segment((t + 1) * nv_, nv_).noalias() += Tp.transpose() * dv_tmp_;
-    WT_.noalias() = w_tmp_.asDiagonal() * Tp;
-    H_.C(t + 1).noalias() += Tp.transpose() * WT_;
-    if (t >= 1) {
-      g_.segment(t * nv_, nv_).noalias() += T0.transpose() * dv_tmp_;
-      WT_.noalias() = w_tmp_.asDiagonal() * T0;
-      H_.C(t).noalias() += T0.transpose() * WT_;
-      H_.B(t + 1).noalias() += Tp.transpose() * WT_;
-    }
+    if (t >= 1) g_.segment(t * nv_, nv_).noalias() += T0.transpose() * dv_tmp_;
+    if (t >= 2) g_.segment((t - 1) * nv_, nv_).noalias() += Tm.transpose() * dv_tmp_;
+    // blocks present: T- (t >= 2), T0 (t >= 1), T+; columns of U in that order
+    const int nb = std::min(t, 2) + 1;
+    const int first = t + 1 - (nb - 1);  // knot of the first present block
+    int col = 0;
     if (t >= 2) {
-      g_.segment((t - 1) * nv_, nv_).noalias() += Tm.transpose() * dv_tmp_;
-      WT_.noalias() = w_tmp_.asDiagonal() * Tm;
-      H_.C(t - 1).noalias() += Tm.transpose() * WT_;
-      H_.B(t).noalias() += T0.transpose() * WT_;
-      H_.A(t + 1).noalias() += Tp.transpose() * WT_;
+      U_.middleCols(col, nv_).noalias() = sqrt_w_.asDiagonal() * Tm;
+      col += nv_;
     }
+    if (t >= 1) {
+      U_.middleCols(col, nv_).noalias() = sqrt_w_.asDiagonal() * T0;
+      col += nv_;
+    }
+    U_.middleCols(col, nv_).noalias() = sqrt_w_.asDiagonal() * Tp;
+    const int w = nb * nv_;
+    auto G = gram_.topLeftCorner(w, w);
+    G.template triangularView<Eigen::Lower>().setZero();
+    G.template selfadjointView<Eigen::Lower>().rankUpdate(U_.leftCols(w).transpose());
+    for (int i = 0; i < nb; ++i) {
+      const int ki = first + i;
+      H_.C(ki).template triangularView<Eigen::Lower>() += G.block(i * nv_, i * nv_, nv_, nv_);
+      if (i >= 1) H_.B(ki) += G.block(i * nv_, (i - 1) * nv_, nv_, nv_);
+      if (i >= 2) H_.A(ki) += G.block(i * nv_, (i - 2) * nv_, nv_, nv_);
+    }
+  }
+  // the C blocks got the torque terms in their lower triangles only: mirror them
+  for (int t = 1; t <= N_; ++t) {
+    H_.C(t).template triangularView<Eigen::StrictlyUpper>() = H_.C(t).transpose();
   }
   // frozen knot 0 (§1.6)
   H_.C(0).setIdentity();
