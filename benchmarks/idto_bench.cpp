@@ -4,6 +4,14 @@
 // reference: the base advances at 0.4 m/s with a 1 cm bob, hips, knees and arms swing in
 // anti-phase with a 0.8 s gait period around q0 of paper-config.yaml.
 //
+// Two settings on the same reference and warm start:
+//  - generic ("achilles_N25", "..._constrained"): the bench weights below, six base equality
+//    constraints (the IDTO default, banded KKT), Delta_0 = 0.1;
+//  - the walker's MPC ("..._mpc_settings", and BM_MpcSolve/achilles_N25_3it): exactly
+//    sim::MpcParameters::paper_defaults() (weights, N, dt, iterations, Delta_0 = 10, no
+//    equality constraints: the base forces are only penalized). Only the reference differs from
+//    the closed loop (the walking-like one above instead of the HLIP reference).
+//
 // Instruction counts: every timed solve goes through measured_solve(), so
 //   valgrind --tool=callgrind --toggle-collect='*measured_solve*' cimpc_bench_idto ...
 // counts exactly the timed work; divide by the calls of measured_solve.
@@ -14,6 +22,7 @@
 #include <benchmark/benchmark.h>
 
 #include "cimpc/idto/trajectory_optimizer.hpp"
+#include "cimpc/sim/closed_loop.hpp"
 #include "fixture.hpp"
 
 namespace {
@@ -108,21 +117,37 @@ idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod deri
   opt.solve(solution, stats);
 }
 
+idto::ProblemDefinition mpc_problem(const sim::MpcParameters& mpc) {
+  idto::ProblemDefinition p = walking_problem(mpc.num_steps, mpc.time_step);
+  p.Qq = mpc.Qq;
+  p.Qv = mpc.Qv;
+  p.R = mpc.R;
+  p.Qf_q = mpc.Qf_q;
+  p.Qf_v = mpc.Qf_v;
+  return p;
+}
+
+idto::SolverParameters mpc_solver(const sim::MpcParameters& mpc, int iterations) {
+  idto::SolverParameters params = mpc.solver;  // as closed_loop.hpp's solve_mpc
+  params.max_iterations = iterations;
+  return params;
+}
+
 // Each benchmark iteration: warm start from a converged plan, then `iterations` GN iterations.
-void run(benchmark::State& state, int iterations, idto::DerivativeMethod derivatives,
-         idto::ContactDerivativeMethod contact_derivatives =
-             idto::ContactDerivativeMethod::kAnalytic) {
+void run(benchmark::State& state, const idto::ProblemDefinition& problem,
+         const idto::SolverParameters& params) {
   const Model& model = bench::achilles().model;
-  const idto::ProblemDefinition problem = walking_problem(25, 0.05);
-  idto::TrajectoryOptimizer warm(model, Environment::flat_ground(), problem,
-                                 paper_contact(10, idto::DerivativeMethod::kAnalytic));
+  idto::SolverParameters warm_params = params;
+  warm_params.max_iterations = 10;
+  warm_params.derivatives = idto::DerivativeMethod::kAnalytic;
+  warm_params.contact_derivatives = idto::ContactDerivativeMethod::kAnalytic;
+  idto::TrajectoryOptimizer warm(model, Environment::flat_ground(), problem, warm_params);
   idto::Solution solution;
   idto::SolverStats stats;
   warm.solve(solution, stats);
   const std::vector<Eigen::VectorXd> guess = solution.q;
 
-  idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), problem,
-                                paper_contact(iterations, derivatives, contact_derivatives));
+  idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), problem, params);
   opt.set_initial_guess(guess);
   opt.solve(solution, stats);  // sizes Solution and SolverStats
   double derivatives_ms = 0, assembly_ms = 0, factorization_ms = 0, count = 0;
@@ -141,23 +166,48 @@ void run(benchmark::State& state, int iterations, idto::DerivativeMethod derivat
   state.counters["factorization_ms"] = factorization_ms / count;
 }
 
-void BM_IdtoIteration(benchmark::State& state) { run(state, 1, idto::DerivativeMethod::kAnalytic); }
+void run_generic(benchmark::State& state, int iterations, idto::DerivativeMethod derivatives,
+                 idto::ContactDerivativeMethod contact_derivatives =
+                     idto::ContactDerivativeMethod::kAnalytic) {
+  run(state, walking_problem(25, 0.05), paper_contact(iterations, derivatives, contact_derivatives));
+}
+
+void run_mpc(benchmark::State& state, int iterations) {
+  const sim::MpcParameters mpc = sim::MpcParameters::paper_defaults();
+  run(state, mpc_problem(mpc), mpc_solver(mpc, iterations));
+}
+
+void BM_IdtoIteration(benchmark::State& state) {
+  run_generic(state, 1, idto::DerivativeMethod::kAnalytic);
+}
 void BM_IdtoIterationFiniteDifferences(benchmark::State& state) {
-  run(state, 1, idto::DerivativeMethod::kCentralDifferences);
+  run_generic(state, 1, idto::DerivativeMethod::kCentralDifferences);
 }
 void BM_IdtoIterationContactFiniteDifferences(benchmark::State& state) {
-  run(state, 1, idto::DerivativeMethod::kAnalytic, idto::ContactDerivativeMethod::kCentralDifferences);
+  run_generic(state, 1, idto::DerivativeMethod::kAnalytic,
+              idto::ContactDerivativeMethod::kCentralDifferences);
 }
-void BM_MpcSolve(benchmark::State& state) { run(state, 3, idto::DerivativeMethod::kAnalytic); }
+void BM_MpcSolveConstrained(benchmark::State& state) {
+  run_generic(state, 3, idto::DerivativeMethod::kAnalytic);
+}
+void BM_IdtoIterationMpcSettings(benchmark::State& state) { run_mpc(state, 1); }
+void BM_MpcSolve(benchmark::State& state) {
+  run_mpc(state, sim::MpcParameters::paper_defaults().iterations);
+}
 
 }  // namespace
 
 BENCHMARK(BM_IdtoIteration)->Name("BM_IdtoIteration/achilles_N25")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IdtoIterationMpcSettings)
+    ->Name("BM_IdtoIteration/achilles_N25_mpc_settings")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MpcSolve)->Name("BM_MpcSolve/achilles_N25_3it")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MpcSolveConstrained)
+    ->Name("BM_MpcSolve/achilles_N25_3it_constrained")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IdtoIterationFiniteDifferences)
     ->Name("BM_IdtoIteration/achilles_N25_central_differences")
     ->Unit(benchmark::kMillisecond);
-
 BENCHMARK(BM_IdtoIterationContactFiniteDifferences)
     ->Name("BM_IdtoIteration/achilles_N25_contact_central_differences")
     ->Unit(benchmark::kMillisecond);
