@@ -8,7 +8,8 @@ else()
 endif()
 target_compile_definitions(achilles_walk PRIVATE
   CIMPC_ACHILLES_URDF="${CMAKE_CURRENT_SOURCE_DIR}/achilles.urdf"
-  CIMPC_ACHILLES_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/walker.yaml"
+  # holds walker.yaml, the paper's settings
+  CIMPC_ACHILLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   # the three.js + OrbitControls bundle that replay.html inlines (tools/replay/build.sh, run by
   # scripts/setup.sh); may be missing when node/npm are not installed
   CIMPC_REPLAY_JS="${PROJECT_SOURCE_DIR}/tools/replay/dist/cimpc-three.js")

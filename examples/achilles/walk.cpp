@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Achilles humanoid walking in the built-in simulator"};
   std::string scenario_name = "walk", controller_name = "proposed", out_dir = "achilles_out";
   std::string urdf = CIMPC_ACHILLES_URDF;
-  std::string config = CIMPC_ACHILLES_CONFIG;
+  std::vector<std::string> configs;
   double duration = -1;
   unsigned seed = 0;
   bool quiet = false;
@@ -31,19 +32,24 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the scenario's random draws")->capture_default_str();
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
-  app.add_option("--config", config,
-                 "settings YAML (every key optional; absent keys keep the paper's values)")
-      ->capture_default_str();
+  app.add_option("--config", configs,
+                 "settings YAML, repeatable: each file overlays the previous ones (every key is "
+                 "optional). Default: " CIMPC_ACHILLES_DIR "/walker.yaml");
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
 
   try {
     const cimpc::Model model = cimpc::io::load_urdf(urdf);
-    cimpc::sim::Scenario scenario = cimpc::sim::make_scenario(scenario_name);
+    cimpc::sim::Scenario scenario = cimpc::sim::make_scenario(scenario_name, seed);
     if (duration > 0) scenario.duration = duration;
-    scenario.seed = seed;
     const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
-    const cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(config);
+    if (configs.empty()) configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
+    const cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(configs);
+    if (!quiet) {
+      std::fprintf(stderr, "settings:");
+      for (const auto& c : configs) std::fprintf(stderr, " %s", c.c_str());
+      std::fprintf(stderr, "\n");
+    }
     std::filesystem::create_directories(out_dir);
     int last_percent = -1;
     auto progress = [&](double t) {

@@ -561,12 +561,16 @@ TEST_CASE("replay: errors name the path", "[replay]") {
 }
 
 TEST_CASE("replay: the page renders in headless Chromium", "[replay][chromium]") {
+  // CI sets CIMPC_REQUIRE_BROWSER=1: there a missing browser or bundle is a failure, not a skip
+  const bool required = std::getenv("CIMPC_REQUIRE_BROWSER") != nullptr;
   const std::string chromium = find_on_path("chromium");
   if (chromium.empty()) {
+    if (required) FAIL("chromium is not on PATH and CIMPC_REQUIRE_BROWSER is set");
     WARN("SKIPPED: chromium is not on PATH (apt-get install chromium; scripts/setup.sh tries it)");
     return;
   }
   if (!fs::exists(kBundle)) {
+    if (required) FAIL("the three.js bundle " << kBundle << " is missing and CIMPC_REQUIRE_BROWSER is set");
     WARN("SKIPPED: the three.js bundle " << kBundle
                                          << " is missing (bash tools/replay/build.sh; needs node and npm)");
     return;

@@ -86,9 +86,14 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
   CHECK(s.command_at(20.0).vx == 0.0);
   s.duration = -1;
   CHECK_THROWS_AS(s.validate(), ConfigError);
-  const sim::Scenario push = sim::make_scenario("push");
-  CHECK(push.push_force_at(7.1, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
-  CHECK(push.push_force_at(7.3, 24).norm() == 0.0);
+  const sim::Scenario push = sim::make_scenario("push", 3);
+  REQUIRE(push.pushes.size() == 1);
+  const double t0 = push.pushes[0].start;
+  CHECK(std::abs(t0 - 7.0) <= 0.35);
+  CHECK(t0 != sim::make_scenario("push", 4).pushes[0].start);  // the seed draws the phase
+  CHECK(t0 == sim::make_scenario("push", 3).pushes[0].start);  // reproducibly
+  CHECK(push.push_force_at(t0 + 0.1, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
+  CHECK(push.push_force_at(t0 + 0.3, 24).norm() == 0.0);
 }
 
 TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults", "[closed_loop][yaml]") {
@@ -157,7 +162,7 @@ TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[close
   CHECK(wall.environment.boxes[0].p_WO.y() - wall.environment.boxes[0].half_extents.y() == Approx(0.45));
   CHECK(wall.controller_environment.boxes[0].p_WO.y() -
             wall.controller_environment.boxes[0].half_extents.y() == Approx(0.40));
-  CHECK(wall.push_force_at(2.05, 24).segment<3>(3).isApprox(Eigen::Vector3d(0, 85, 0)));
+  CHECK(wall.push_force_at(wall.pushes.at(0).start + 0.05, 24).segment<3>(3).isApprox(Eigen::Vector3d(0, 85, 0)));
   // the terrain bumps stay unknown to the MPC
   const sim::Scenario terrain = sim::make_scenario("terrain");
   CHECK(terrain.environment.spheres.size() == 40);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -127,11 +128,12 @@ inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
 
 namespace cimpc::io {
 
-/// Reads a walker settings document over the paper's defaults.
+/// Reads a walker settings document over `p` (the paper's defaults unless given): files are
+/// overlays, each changes only the keys it names.
 /// @throws cimpc::YamlError naming file, line and key
-inline sim::WalkerParameters read_walker_parameters(const YamlNode& root) {
+inline sim::WalkerParameters read_walker_parameters(
+    const YamlNode& root, sim::WalkerParameters p = sim::WalkerParameters::paper_defaults()) {
   using namespace cimpc::internal::walker_yaml;
-  sim::WalkerParameters p = sim::WalkerParameters::paper_defaults();
   const YamlMap top = root.as_map({"simulator", "pd", "q_standing", "mpc", "hlip", "walker"});
   if (auto n = top.find("simulator")) {
     read_simulator(n->as_map({"time_step", "contact_stiffness", "contact_damping",
@@ -174,6 +176,14 @@ inline sim::WalkerParameters read_walker_parameters(const YamlNode& root) {
 
 inline sim::WalkerParameters load_walker_parameters(const std::string& path) {
   return read_walker_parameters(load_yaml_file(path));
+}
+
+/// The files in order, each an overlay on the previous result (the first on the paper's
+/// defaults).
+inline sim::WalkerParameters load_walker_parameters(const std::vector<std::string>& paths) {
+  sim::WalkerParameters p = sim::WalkerParameters::paper_defaults();
+  for (const std::string& path : paths) p = read_walker_parameters(load_yaml_file(path), p);
+  return p;
 }
 
 }  // namespace cimpc::io

@@ -110,14 +110,20 @@ inline CommandKeyframe keyframe(double t, double vx, double vy = 0.0, double wz 
 ///   walk     stand 1 s, ramp vx to 0.5 m/s over 3 s, hold 6 s, ramp down over 4 s, stand
 ///   backward the same profile at -0.3 m/s
 ///   turn     0.3 m/s while turning at 20 deg/s for 10 s
-///   push     walking at 0.5 m/s, (50, -50, 0) N on the base for 0.2 s in the hold phase
+///   push     walking at 0.5 m/s, (50, -50, 0) N on the base for 0.2 s at 7 s + U(-0.35, 0.35) s
 ///   heights  walking at 0.3 m/s with z0 = 0.62 m, then z0 = 0.50 m
 ///   terrain  the walk profile at 0.3 m/s over scattered low spheres
-///   wall     standing 0.45 m right of a wall, pushed toward it with 85 N for 0.1 s at 2 s
-inline Scenario make_scenario(const std::string& name) {
+///   wall     standing 0.45 m right of a wall, pushed toward it with 85 N for 0.1 s at
+///            2 s + U(-0.35, 0.35) s
+inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
   using internal::keyframe;
   Scenario s;
   s.name = name;
+  s.seed = seed;
+  // push times vary by up to one step either way, so that the gait phase at the push is drawn
+  // (hlip-reference.md §13.3, §13.8: t0 + U(-T_SSP, T_SSP))
+  std::mt19937 phase_rng(seed);
+  std::uniform_real_distribution<double> push_offset(-0.35, 0.35);
   if (name == "stand") {
     s.duration = 5.0;
     s.commands = {keyframe(0.0, 0.0)};
@@ -143,7 +149,7 @@ inline Scenario make_scenario(const std::string& name) {
   } else if (name == "push") {
     s.duration = 12.0;
     s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(4.0, 0.5), keyframe(12.0, 0.5)};
-    s.pushes = {Push{7.0, 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
+    s.pushes = {Push{7.0 + push_offset(phase_rng), 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
     s.hold_start = 4.0;
     s.hold_end = 12.0;
   } else if (name == "heights") {
@@ -172,7 +178,7 @@ inline Scenario make_scenario(const std::string& name) {
     // MPC's model 0.2 m thick, so its inner face is 5 cm closer (0.40 m instead of 0.45 m)
     s.duration = 5.0;
     s.commands = {keyframe(0.0, 0.0)};
-    s.pushes = {Push{2.0, 0.1, Eigen::Vector3d(0.0, 85.0, 0.0)}};
+    s.pushes = {Push{2.0 + push_offset(phase_rng), 0.1, Eigen::Vector3d(0.0, 85.0, 0.0)}};
     Box wall;
     wall.p_WO = Eigen::Vector3d(0.0, 0.5, 0.35);
     wall.half_extents = Eigen::Vector3d(0.5, 0.05, 0.35);
