@@ -60,7 +60,11 @@ TEST_CASE("achilles stands on q0 under implicit PD for 2 s without falling or sl
   for (int i = 0; i < 500; ++i) simulator.step(zero, &target);
   const VectorXd q_settled = simulator.q();
   const auto feet_settled = foot_positions();
-  for (int i = 0; i < 1500; ++i) simulator.step(zero, &target);
+  // a step with four contacts and PD allocates nothing (Eigen's runtime guard)
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 500; ++i) simulator.step(zero, &target);
+  Eigen::internal::set_is_malloc_allowed(true);
+  for (int i = 0; i < 1000; ++i) simulator.step(zero, &target);
   CHECK(std::abs(simulator.q()[6] - q0[6]) < 0.01);  // base height near the published pose
   // PD to a fixed pose leaves a lightly damped sagittal sway about the ankles (ankle Kd = 1):
   // bounded, with no lateral drift and no yaw

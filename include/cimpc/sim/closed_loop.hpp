@@ -284,6 +284,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
     t_solve = now;
   };
 
+  Simulator::PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
   for (int i = 0; i < steps; ++i) {
     const double t = simulator.time();
     const hlip::HlipCommand command = scenario.command_at(t);
@@ -296,7 +297,9 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
         for (int k = 0; k < model.nv; ++k) v_meas[k] += scenario.state_noise_std * noise(rng);
       }
       const auto tic = std::chrono::steady_clock::now();
-      Simulator::PdTarget target{simulator.q(), Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+      // PD targets hold the current pose unless the controller sets them (buffers reused)
+      target.q_ref = simulator.q();
+      target.v_ref.setZero();
       Eigen::VectorXd tau_applied = scenario.push_force_at(t, model.nv);
       const bool replan = controller == ControllerKind::kHlip || t + 1e-9 >= next_replan;
       if (replan) {

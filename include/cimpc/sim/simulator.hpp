@@ -97,6 +97,10 @@ class Simulator {
     M_tilde_.resize(nv, nv);
     v_free_.resize(nv);
     rhs_.resize(nv);
+    dv_step_.resize(nv);
+    q_next_.resize(model_.nq);
+    J_point_.resize(3, nv);
+    active_.reserve(static_cast<std::size_t>(ns));
   }
 
   const Model& model() const { return model_; }
@@ -133,6 +137,7 @@ class Simulator {
     Eigen::VectorXd kd;     ///< size nv (base entries must be 0)
   };
 
+  /// Allocates nothing (every buffer is sized in the constructor).
   void step(const Eigen::VectorXd& tau, const PdTarget* pd) {
     check_vector<double>(tau, model_.nv, "tau");
     const double dt = params_.time_step;
@@ -177,9 +182,10 @@ class Simulator {
     solve_contacts(dt);
 
     // symplectic update of the configuration with the new velocity
-    Eigen::VectorXd q_next = integrate(model_, q_, Eigen::VectorXd(dt * v_));
-    normalize(model_, q_next);
-    q_ = q_next;
+    dv_step_ = dt * v_;
+    integrate(model_, q_, dv_step_, q_next_);
+    normalize(model_, q_next_);
+    q_.swap(q_next_);
     time_ += dt;
     if (!cimpc::internal::all_finite(q_) || !cimpc::internal::all_finite(v_)) {
       std::ostringstream msg;
@@ -206,8 +212,8 @@ class Simulator {
   void solve_contacts(double dt) {
     const int ns = static_cast<int>(model_.contact_spheres.size());
     forward_kinematics(model_, data_, q_);
-    std::vector<int> active;
-    active.reserve(static_cast<std::size_t>(ns));
+    std::vector<int>& active = active_;
+    active.clear();
     for (int s = 0; s < ns; ++s) {
       const auto& sphere = model_.contact_spheres[s];
       const Eigen::Vector3d c = data_.X_WB[sphere.body].act_point(sphere.p_BC);
@@ -235,9 +241,8 @@ class Simulator {
       frame.col(1) = pair.n.unitOrthogonal();
       frame.col(2) = pair.n.cross(frame.col(1));
       frames_[row] = frame;
-      Matrix3X<double> J_point(3, model_.nv);
-      point_jacobian(model_, data_, sphere.body, pair.p_WC, J_point);
-      J_.middleRows(3 * row, 3) = frame.transpose() * J_point;
+      point_jacobian(model_, data_, sphere.body, pair.p_WC, J_point_);
+      J_.middleRows(3 * row, 3).noalias() = frame.transpose() * J_point_;
       contacts_[s].active = true;
       contacts_[s].phi = pair.phi;
       contacts_[s].point_W = pair.p_WC;
@@ -287,7 +292,8 @@ class Simulator {
       }
       if (change < params_.contact_tolerance) break;
     }
-    v_ = v_free_ + MinvJT_.leftCols(3 * na) * lambda_.head(3 * na);
+    v_ = v_free_;
+    v_.noalias() += MinvJT_.leftCols(3 * na) * lambda_.head(3 * na);
     for (int i = 0; i < na; ++i)
       contacts_[active[i]].force_W = frames_[i] * lambda_.segment<3>(3 * i) / dt;
   }
@@ -302,7 +308,9 @@ class Simulator {
   std::vector<SignedDistance> pairs_;
   Eigen::MatrixXd J_, MinvJT_, W_, M_tilde_;
   Eigen::VectorXd lambda_, u_free_, phi_, tau_, v_free_, rhs_, applied_, nle_;
-  Eigen::VectorXd kp_, kd_, q_error_, v_ref_;
+  Eigen::VectorXd kp_, kd_, q_error_, v_ref_, dv_step_, q_next_;
+  Matrix3X<double> J_point_;
+  std::vector<int> active_;
   std::vector<Eigen::Matrix3d> frames_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
