@@ -120,6 +120,10 @@ function(cimpc_set_warnings target)
   endif()
   if(CIMPC_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+    # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
 endfunction()
 
