@@ -135,6 +135,20 @@ TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults
   CHECK(file.heading_gain == code.heading_gain);
 }
 
+TEST_CASE("closed loop: tuned.yaml changes only the base horizontal velocity weight", "[closed_loop][yaml]") {
+  const std::string dir = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/";
+  const sim::WalkerParameters tuned =
+      io::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "tuned.yaml"});
+  const sim::WalkerParameters paper = sim::WalkerParameters::paper_defaults();
+  Eigen::VectorXd expected = paper.mpc.Qv;
+  expected[3] = expected[4] = 1.0;
+  CHECK(tuned.mpc.Qv == expected);
+  CHECK(tuned.mpc.Qf_v == 10.0 * expected);
+  CHECK(tuned.mpc.Qq == paper.mpc.Qq);
+  CHECK(tuned.mpc.R == paper.mpc.R);
+  CHECK(tuned.kp == paper.kp);
+}
+
 TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][errors]") {
   const auto read = [](const std::string& text) {
     return io::read_walker_parameters(io::load_yaml_string(text, "walker.yaml"));
@@ -152,6 +166,12 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   CHECK(p.mpc.solver.max_iterations == 5);
   CHECK_FALSE(p.plan_turns);
   CHECK(p.mpc.num_steps == 25);
+  // an overlay keeps an earlier file's terminal scaling
+  const sim::WalkerParameters first = read("mpc:\n  Qf_v_scaling: 2.0\n");
+  const sim::WalkerParameters second =
+      io::read_walker_parameters(io::load_yaml_string("mpc:\n  iterations: 4\n", "b.yaml"), first);
+  CHECK(second.mpc.Qf_v == 2.0 * second.mpc.Qv);
+  CHECK(second.mpc.iterations == 4);
 }
 
 TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[closed_loop]") {

@@ -10,9 +10,10 @@ template <typename Scalar>
 void rnea_body_forces_and_backward(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
                                    const std::vector<Vector6<Scalar>>* f_ext_W) {
   for (int b = 1; b < model.nbodies; ++b) {
-    data.I_W[b] = world_inertia(model, data, b);
-    data.h[b].noalias() = data.I_W[b] * data.V[b];
-    data.F[b].noalias() = data.I_W[b] * data.A[b];
+    // the compact world inertia (m, c, I_c) applied directly: cheaper than the 6x6 matrix
+    const InertiaTpl<Scalar> I_W = model.inertia[b].transformed(data.X_WB[b]);
+    data.h[b] = I_W * data.V[b];
+    data.F[b] = I_W * data.A[b];
     data.F[b] += force_cross<Scalar>(data.V[b], data.h[b]);
     if (f_ext_W != nullptr) data.F[b] -= (*f_ext_W)[b];
   }

@@ -80,12 +80,12 @@ inline void read_mpc(const YamlMap& m, sim::MpcParameters& mpc) {
   weight("Qv", mpc.Qv);
   weight("R", mpc.R);
   // the paper's terminal weights are the running ones scaled (MPC.Qf_q_scaling)
-  const double qf_q = m.get<double>("Qf_q_scaling", 10.0);
-  const double qf_v = m.get<double>("Qf_v_scaling", 10.0);
-  if (!(qf_q >= 0)) m.fail("Qf_q_scaling", "must be >= 0");
-  if (!(qf_v >= 0)) m.fail("Qf_v_scaling", "must be >= 0");
-  mpc.Qf_q = qf_q * mpc.Qq;
-  mpc.Qf_v = qf_v * mpc.Qv;
+  mpc.terminal_q_scaling = m.get<double>("Qf_q_scaling", mpc.terminal_q_scaling);
+  mpc.terminal_v_scaling = m.get<double>("Qf_v_scaling", mpc.terminal_v_scaling);
+  if (!(mpc.terminal_q_scaling >= 0)) m.fail("Qf_q_scaling", "must be >= 0");
+  if (!(mpc.terminal_v_scaling >= 0)) m.fail("Qf_v_scaling", "must be >= 0");
+  mpc.Qf_q = mpc.terminal_q_scaling * mpc.Qq;
+  mpc.Qf_v = mpc.terminal_v_scaling * mpc.Qv;
   if (auto solver = m.find("solver")) io::read_solver_parameters(*solver, mpc.solver);
   mpc.solver.max_iterations = mpc.iterations;
 }

@@ -92,7 +92,7 @@ struct DataTpl {
   std::vector<TransformTpl<Scalar>> X_WB;  ///< body placements
   std::vector<Vector6<Scalar>> V;          ///< spatial velocities [w; v at world origin]
   std::vector<Vector6<Scalar>> A;          ///< spatial accelerations, offset by -gravity
-  std::vector<Matrix6<Scalar>> I_W;        ///< spatial inertias about the world origin
+  std::vector<Matrix6<Scalar>> I_W;        ///< spatial inertias about the world origin (ABA, RNEA derivatives)
   std::vector<Vector6<Scalar>> h;          ///< momenta I_W V
   std::vector<Vector6<Scalar>> F;          ///< body forces, then subtree forces after rnea
   std::vector<Matrix6<Scalar>> Ycrb;       ///< composite inertias of subtrees

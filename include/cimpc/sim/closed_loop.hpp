@@ -41,6 +41,8 @@ struct MpcParameters {
   double replan_period = 0.02;   ///< [s] of simulated time (50 Hz)
   idto::SolverParameters solver;
   Eigen::VectorXd Qq, Qv, R, Qf_q, Qf_v;  ///< size nv each
+  /// the paper's terminal weights are the running ones scaled: Qf_q = s_q Qq, Qf_v = s_v Qv
+  double terminal_q_scaling = 10.0, terminal_v_scaling = 10.0;
 
   static MpcParameters paper_defaults() {
     MpcParameters m;
@@ -79,8 +81,8 @@ struct MpcParameters {
         m.R[leg + 5 + j] = 0.005;
       }
     }
-    m.Qf_q = 10.0 * m.Qq;
-    m.Qf_v = 10.0 * m.Qv;
+    m.Qf_q = m.terminal_q_scaling * m.Qq;
+    m.Qf_v = m.terminal_v_scaling * m.Qv;
     return m;
   }
 };

@@ -32,6 +32,18 @@ struct InertiaTpl {
     return I;
   }
 
+  /// Momentum I V of the spatial velocity V = [w; v] (about the frame origin) without forming
+  /// the 6x6 matrix: p = m (v - c x w), L = I_c w + c x p.
+  Vector6<Scalar> operator*(const Vector6<Scalar>& V) const {
+    const Vector3<Scalar> w = V.template head<3>();
+    const Vector3<Scalar> p = mass * (V.template tail<3>() - com.cross(w));
+    Vector6<Scalar> h;
+    h.template head<3>().noalias() = rotational * w;
+    h.template head<3>() += com.cross(p);
+    h.template tail<3>() = p;
+    return h;
+  }
+
   /// The same body seen from frame A, given X_AB (this inertia is expressed in B).
   InertiaTpl transformed(const TransformTpl<Scalar>& X_AB) const {
     return InertiaTpl(mass, X_AB.act_point(com), X_AB.R * rotational * X_AB.R.transpose());
