@@ -585,18 +585,30 @@ TEST_CASE("replay: the page renders in headless Chromium", "[replay][chromium]")
   io::write_replay_html(page.string(), model, test_environment(), run, options);
 
   // one profile per run, so that concurrent runs do not share a lock
-  const std::string common = "timeout 120 '" + chromium +
-                             "' --headless=new --no-sandbox --disable-gpu --enable-unsafe-swiftshader "
-                             "--use-angle=swiftshader --no-first-run --disable-extensions --hide-scrollbars "
-                             "--disable-dev-shm-usage --user-data-dir='" +
-                             (dir / ("profile_" + std::to_string(::getpid()))).string() + "' --window-size=800,600 --virtual-time-budget=3000 ";
-  // the DOM after 3 s of virtual time, playing at 0.1x: ready, and the playback has advanced
+  const auto chromium_with_budget = [&](int virtual_ms) {
+    return "timeout 120 '" + chromium +
+           "' --headless=new --no-sandbox --disable-gpu --enable-unsafe-swiftshader "
+           "--use-angle=swiftshader --no-first-run --disable-extensions --hide-scrollbars "
+           "--disable-dev-shm-usage --user-data-dir='" +
+           (dir / ("profile_" + std::to_string(::getpid()))).string() +
+           "' --window-size=800,600 --virtual-time-budget=" + std::to_string(virtual_ms) + " ";
+  };
+  const std::string common = chromium_with_budget(3000);
+  // the DOM after some virtual time, playing at 0.1x: ready, and the playback has advanced.
+  // On a loaded machine (CI runs two test programs at once) SwiftShader may draw too few
+  // frames within 3 s of virtual time, so the budget grows before the check fails.
   const std::string playing = "'file://" + page.string() + "?speed=0.1'";
   const fs::path dom = dir / "dom.html", log = dir / "chromium.log";
-  const int dump = std::system((common + "--dump-dom " + playing + " >'" + dom.string() + "' 2>'" + log.string() + "'").c_str());
-  INFO("chromium log: " << read_text(log.string()));
-  REQUIRE(dump == 0);
-  const std::string html = read_text(dom.string());
+  std::string html;
+  for (int budget : {3000, 10000, 30000}) {
+    const int dump = std::system((chromium_with_budget(budget) + "--dump-dom " + playing + " >'" +
+                                  dom.string() + "' 2>'" + log.string() + "'").c_str());
+    INFO("chromium log: " << read_text(log.string()));
+    REQUIRE(dump == 0);
+    html = read_text(dom.string());
+    if (html.find("data-frame=\"0\"") == std::string::npos) break;
+    WARN("replay: playback had not advanced after " << budget << " ms of virtual time; retrying");
+  }
   INFO("body: " << html.substr(0, html.find('>', html.find("<body")) + 1));
   CHECK(html.find("data-error") == std::string::npos);
   REQUIRE(html.find("data-ready=\"true\"") != std::string::npos);
