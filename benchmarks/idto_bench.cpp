@@ -5,12 +5,16 @@
 // anti-phase with a 0.8 s gait period around q0 of paper-config.yaml.
 //
 // Two settings on the same reference and warm start:
-//  - generic ("achilles_N25", "..._constrained"): the bench weights below, six base equality
-//    constraints (the IDTO default, banded KKT), Delta_0 = 0.1;
-//  - the walker's MPC ("..._mpc_settings", and BM_MpcSolve/achilles_N25_3it): exactly
-//    sim::MpcParameters::paper_defaults() (weights, N, dt, iterations, Delta_0 = 10, no
-//    equality constraints: the base forces are only penalized). Only the reference differs from
-//    the closed loop (the walking-like one above instead of the HLIP reference).
+//  - the humanoid MPC's ("achilles_N25", BM_MpcSolve/achilles_N25_3it):
+//    exactly sim::MpcParameters::paper_defaults() (the paper's weights, N, dt, Delta_0 = 10, no
+//    equality constraints: the paper relies on the base-torque penalty R = 100, idto-method.md
+//    §7). Only the reference differs from the closed loop (the walking-like one above instead
+//    of the HLIP reference). Until 2026-12-15 this was "achilles_N25_mpc_settings";
+//  - generic IDTO ("..._constrained", "..._central_differences", ...): the bench weights
+//    below, six base equality constraints (the IDTO default, banded KKT), Delta_0 = 0.1.
+//
+// The JSON context key "cimpc_simd" names the SIMD instruction sets Eigen was compiled for
+// (SSE2 in a portable x86-64 build, AVX512/FMA with -DCIMPC_NATIVE=ON on this machine).
 //
 // Instruction counts: every timed solve goes through measured_solve(), so
 //   valgrind --tool=callgrind --toggle-collect='*measured_solve*' cimpc_bench_idto ...
@@ -177,7 +181,8 @@ void run_mpc(benchmark::State& state, int iterations) {
   run(state, mpc_problem(mpc), mpc_solver(mpc, iterations));
 }
 
-void BM_IdtoIteration(benchmark::State& state) {
+void BM_IdtoIteration(benchmark::State& state) { run_mpc(state, 1); }
+void BM_IdtoIterationConstrained(benchmark::State& state) {
   run_generic(state, 1, idto::DerivativeMethod::kAnalytic);
 }
 void BM_IdtoIterationFiniteDifferences(benchmark::State& state) {
@@ -190,7 +195,6 @@ void BM_IdtoIterationContactFiniteDifferences(benchmark::State& state) {
 void BM_MpcSolveConstrained(benchmark::State& state) {
   run_generic(state, 3, idto::DerivativeMethod::kAnalytic);
 }
-void BM_IdtoIterationMpcSettings(benchmark::State& state) { run_mpc(state, 1); }
 void BM_MpcSolve(benchmark::State& state) {
   run_mpc(state, sim::MpcParameters::paper_defaults().iterations);
 }
@@ -198,8 +202,8 @@ void BM_MpcSolve(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_IdtoIteration)->Name("BM_IdtoIteration/achilles_N25")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_IdtoIterationMpcSettings)
-    ->Name("BM_IdtoIteration/achilles_N25_mpc_settings")
+BENCHMARK(BM_IdtoIterationConstrained)
+    ->Name("BM_IdtoIteration/achilles_N25_constrained")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MpcSolve)->Name("BM_MpcSolve/achilles_N25_3it")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MpcSolveConstrained)
@@ -212,4 +216,11 @@ BENCHMARK(BM_IdtoIterationContactFiniteDifferences)
     ->Name("BM_IdtoIteration/achilles_N25_contact_central_differences")
     ->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::AddCustomContext("cimpc_simd", Eigen::SimdInstructionSetsInUse());
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

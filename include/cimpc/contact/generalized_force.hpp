@@ -210,7 +210,7 @@ bool add_contact_generalized_forces(const ModelTpl<Scalar>& model, const DataTpl
       // dtau/dv = -J_c^T (df/dv_rel) J_c
       ws.dfJ.leftCols(m).noalias() = cf.df_dvrel * Jch;
       if (dtau_dv) {
-        ws.block.topLeftCorner(m, m).noalias() = Jch.transpose() * ws.dfJ.leftCols(m);
+        ws.block.topLeftCorner(m, m).noalias() = Jch.transpose().lazyProduct(ws.dfJ.leftCols(m));
         for (int k = 0; k < m; ++k)
           for (int i = 0; i < m; ++i) (*dtau_dv)(ws.dofs[i], ws.dofs[k]) -= ws.block(i, k);
       }
@@ -236,9 +236,9 @@ bool add_contact_generalized_forces(const ModelTpl<Scalar>& model, const DataTpl
       //   d tau_i/dq_j = -S_i^T dF_j - (dS_i/dq_j)^T F,
       //   S_i^T dF_j = J_c,i^T df_j + w_i^T (dp_j x f),
       //   (S_j x S_i)^T F = -S_i^T (S_j x* F)   for group(j) < group(i)
-      ws.block.topLeftCorner(m, m).noalias() = Jch.transpose() * ws.df.leftCols(m);
+      ws.block.topLeftCorner(m, m).noalias() = Jch.transpose().lazyProduct(ws.df.leftCols(m));
       ws.block.topLeftCorner(m, m).noalias() +=
-          S.template topRows<3>().transpose() * ws.dpxf.leftCols(m);
+          S.template topRows<3>().transpose().lazyProduct(ws.dpxf.leftCols(m));
       Vector6<Scalar> F;
       F.template head<3>() = p.cross(cf.f);
       F.template tail<3>() = cf.f;
