@@ -28,26 +28,18 @@
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/sim/closed_loop.hpp"
 #include "fixture.hpp"
+#include "test_utils/achilles_problem.hpp"
 
 namespace {
 
 using namespace cimpc;
 
-Eigen::VectorXd achilles_q0() {
-  Eigen::VectorXd q(25);
-  q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501,                    //
-      0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,  //
-      -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;
-  q.head<4>().normalize();
-  return q;
-}
-
-// [HUMANOID] weights of idto-method.md §10.2 in v order, terminal 10x.
+// Walking-like reference around q0 with the [HUMANOID] weights of idto-method.md §10.2.
 idto::ProblemDefinition walking_problem(int N, double dt) {
   idto::ProblemDefinition p;
   p.num_steps = N;
   p.time_step = dt;
-  p.q_init = achilles_q0();
+  p.q_init = test::achilles_q0();
   p.v_init = Eigen::VectorXd::Zero(24);
   // walking-like nominal: q_nom(t) = q0 + gait offsets, v_nom = finite differences of q_nom
   const Model& model = bench::achilles().model;
@@ -74,28 +66,7 @@ idto::ProblemDefinition walking_problem(int N, double dt) {
     p.v_nom[t] = difference(model, nominal(t * dt - dt), p.q_nom[t]) / dt;
   p.q_init = p.q_nom[0];
   p.v_init = p.v_nom[0];
-  p.Qq.resize(24);
-  p.Qv.resize(24);
-  p.R.resize(24);
-  const auto set = [&](int i, double q, double v, double r) {
-    p.Qq[i] = q;
-    p.Qv[i] = v;
-    p.R[i] = r;
-  };
-  for (int i = 0; i < 3; ++i) set(i, 4.0, 0.4, 100);
-  for (int i = 3; i < 6; ++i) set(i, 1.0, 0.1, 100);
-  for (int side = 0; side < 2; ++side) {
-    const int leg = 6 + 9 * side, arm = leg + 5;
-    for (int j = 0; j < 3; ++j) set(leg + j, 0.4, 0.03, 0.001);
-    set(leg + 3, 0.3, 0.03, 0.001);
-    set(leg + 4, 0.8, 0.08, 0.0005);
-    set(arm + 0, 0.1, 0.01, 0.005);
-    set(arm + 1, 0.1, 0.01, 0.005);
-    set(arm + 2, 0.01, 0.001, 0.005);
-    set(arm + 3, 0.01, 0.003, 0.005);
-  }
-  p.Qf_q = 10 * p.Qq;
-  p.Qf_v = 10 * p.Qv;
+  test::set_achilles_weights(p);
   return p;
 }
 

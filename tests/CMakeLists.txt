@@ -43,6 +43,12 @@ foreach(module IN LISTS cimpc_test_modules)
     # Tests guard hot paths with Eigen::internal::set_is_malloc_allowed(false).
     EIGEN_RUNTIME_NO_MALLOC)
   cimpc_set_warnings(${target})
+  # The files of a module instantiate the same templates (TrajectoryOptimizer, the simulator,
+  # the closed loop); compiled as one unit they are instantiated once, which roughly halves the
+  # build (docs/building.md). Helpers local to a test file must then have distinct names.
+  if(CIMPC_UNITY_BUILD_TESTS)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
 
   add_test(NAME ${module} COMMAND ${target})
   set_tests_properties(${module} PROPERTIES TIMEOUT ${cimpc_test_timeout})

@@ -7,21 +7,10 @@
 using namespace cimpc;
 using Eigen::VectorXd;
 
-// The standing configuration q0 of paper-config.yaml (public layout, README of the models).
-static VectorXd achilles_q0() {
-  VectorXd q(25);
-  q << 1.0, -0.0, 0.0031, -0.0,  // quaternion w x y z
-      0.0, 0.0, 0.9501,          // base position
-      0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,  // left leg, left arm
-      -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;  // right leg, right arm
-  q.head<4>().normalize();
-  return q;
-}
-
 TEST_CASE("achilles: forward kinematics of q0 matches the published positions", "[achilles]") {
   const Model model = io::load_urdf(test::achilles_urdf_path());
   Data data(model);
-  forward_kinematics(model, data, achilles_q0());
+  forward_kinematics(model, data, test::achilles_q0());
   update_frame_placements(model, data);
   const double tol = 1.5e-3;  // the table is rounded to 0.1 mm, q0 to 1e-4 rad
   CHECK(std::abs(data.X_WF[model.frame_id("torso")].p.z() - 0.9501) < tol);
@@ -39,7 +28,7 @@ TEST_CASE("achilles: forward kinematics of q0 matches the published positions", 
 TEST_CASE("achilles: gravity compensation at q0 loads the base with the whole weight", "[achilles]") {
   const Model model = io::load_urdf(test::achilles_urdf_path());
   Data data(model);
-  const VectorXd g = generalized_gravity(model, data, achilles_q0());
+  const VectorXd g = generalized_gravity(model, data, test::achilles_q0());
   // the base force balances the weight: m * 9.81 upward along world z
   CHECK(g[5] == Approx(model.total_mass() * 9.81).epsilon(1e-12));
   CHECK(std::abs(g[3]) < 1e-10);

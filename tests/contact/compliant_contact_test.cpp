@@ -9,8 +9,11 @@
 #include <catch2/catch.hpp>
 
 #include "cimpc/contact/compliant_contact.hpp"
+#include "test_utils/random.hpp"
 
 namespace {
+
+using cimpc::test::random_unit;
 
 using cimpc::ContactForce;
 using cimpc::ContactParameters;
@@ -90,12 +93,6 @@ FiniteDifferences autodiff_derivatives(const ContactParameters& p, const Inputs&
     ad.df_dvrel.row(i) = g.segment<3>(4).transpose();
   }
   return ad;
-}
-
-Vector3d random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Vector3d n(normal(rng), normal(rng), normal(rng));
-  return n.normalized();
 }
 
 // A random tangent vector of n with the given length.

@@ -18,6 +18,7 @@
 #include "cimpc/contact/generalized_force.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "test_utils/models.hpp"
+#include "test_utils/random.hpp"
 
 using namespace cimpc;
 using Eigen::MatrixXd;
@@ -26,6 +27,9 @@ using Eigen::VectorXd;
 using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
 
 namespace {
+
+using cimpc::test::random_rotation;
+using cimpc::test::random_unit;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRadius = 0.03;
@@ -38,16 +42,6 @@ ContactParameters test_contact() {
   p.friction_coefficient = 0.5;
   p.stiction_velocity = 0.1;
   return p;
-}
-
-Vector3d random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  return Vector3d(g(rng), g(rng), g(rng)).normalized();
-}
-
-Eigen::Matrix3d random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
 }
 
 // One shape placed so that the sphere centre c sees the region `region` at signed distance phi.

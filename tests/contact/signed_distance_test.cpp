@@ -11,24 +11,17 @@
 #include <catch2/catch.hpp>
 
 #include "cimpc/contact/signed_distance.hpp"
+#include "test_utils/random.hpp"
 
 namespace {
+
+using cimpc::test::random_rotation;
+using cimpc::test::random_unit;
 
 using cimpc::SignedDistance;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
-
-Vector3d random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  return Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-}
-
-Matrix3d random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-  return q.normalized().toRotationMatrix();
-}
 
 cimpc::Box random_box(std::mt19937& rng) {
   std::uniform_real_distribution<double> size(0.05, 0.4);

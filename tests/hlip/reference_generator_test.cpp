@@ -12,7 +12,7 @@ namespace ach = cimpc::hlip::achilles;
 
 namespace {
 
-const AchillesLegGeometry kGeometry;
+const AchillesLegGeometry kLegGeometry;
 
 // gait clock started from q's feet at t = 0, and the measured state at rest with the README's
 // whole-body COM of q0
@@ -21,7 +21,7 @@ struct Setup {
   GaitClock clock;
   MeasuredState measured;
   Setup() {
-    const auto feet = foot_poses_from_configuration<double>(q0, kGeometry);
+    const auto feet = foot_poses_from_configuration<double>(q0, kLegGeometry);
     clock = tick_gait_clock(GaitClock{}, 0.0, feet.first, feet.second, GaitParameters{});
     measured.q = q0;
     measured.v = VecX::Zero(ach::kNv);
@@ -34,15 +34,15 @@ struct Setup {
 
 TEST_CASE("reference_generator: closed-form feet and COM point of q0 match the README", "[reference]") {
   const VecX q0 = ach::standing_configuration<double>();
-  const auto feet = foot_poses_from_configuration<double>(q0, kGeometry);
+  const auto feet = foot_poses_from_configuration<double>(q0, kLegGeometry);
   CHECK((feet.first.p_W - Vec3(-0.0178, 0.0899, 0.0508)).cwiseAbs().maxCoeff() < 1e-4);
   CHECK((feet.second.p_W - Vec3(-0.0178, -0.0899, 0.0508)).cwiseAbs().maxCoeff() < 1e-4);
   CHECK(std::abs(feet.first.yaw) < 1e-6);
-  CHECK((static_com_position<double>(q0, kGeometry) - Vec3(-0.0027, 0.0, 0.6701))
+  CHECK((static_com_position<double>(q0, kLegGeometry) - Vec3(-0.0027, 0.0, 0.6701))
             .cwiseAbs()
             .maxCoeff() < 1e-4);
   // the COM point is 0.619 m above the ankles: hence z0 = 0.62
-  CHECK(static_com_position<double>(q0, kGeometry).z() - feet.first.p_W.z() ==
+  CHECK(static_com_position<double>(q0, kLegGeometry).z() - feet.first.p_W.z() ==
         Approx(0.619).margin(5e-4));
 }
 
@@ -50,7 +50,7 @@ TEST_CASE("reference_generator: standing reference at zero command", "[reference
   const Setup s;
   ReferenceOptions options;
   const ReferenceTrajectory as_coded =
-      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kGeometry);
+      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLegGeometry);
   REQUIRE(as_coded.num_knots() == 21);
   for (int k = 0; k < 21; ++k) {
     const VecX& q = as_coded.q[static_cast<std::size_t>(k)];
@@ -65,7 +65,7 @@ TEST_CASE("reference_generator: standing reference at zero command", "[reference
   options.arms = ArmReference::kStanding;
   options.base_height = BaseHeightConvention::kAnkleCorrected;
   const ReferenceTrajectory corrected =
-      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kGeometry);
+      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLegGeometry);
   const VecX& q = corrected.q.back();
   CHECK(q.tail<18>() == s.q0.tail<18>());
   CHECK(q(6) == Approx(0.9501).margin(2e-3));
@@ -121,9 +121,9 @@ TEST_CASE("reference_generator: HLIP legs put the feet on the task-space targets
     const VecX& q = ref.hlip.q[k];
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       const LegAngles angles = q.segment<5>(ach::leg_q_index(side));
-      const LegPose leg = leg_forward_kinematics(angles, kGeometry);
+      const LegPose leg = leg_forward_kinematics(angles, kLegGeometry);
       // IK torso pose (upright, yaw psi) composed with the closed-form leg FK
-      const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kGeometry.hip_center_T(side) + leg.d_T);
+      const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kLegGeometry.hip_center_T(side) + leg.d_T);
       const Vec3& target = side == Foot::kLeft ? t.p_left_foot_W : t.p_right_foot_W;
       CHECK((p_foot - target).norm() < 1e-9);
       // flat foot: zero pitch relative to the torso
@@ -223,8 +223,8 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
     CHECK(ref.hlip.v[k](4) == Approx(0.3 * std::sin(yaw)).margin(1e-12));
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       // the leg angles put each foot on its target with its planned heading (hip yaw != 0)
-      const LegPose leg = leg_forward_kinematics(LegAngles(ref.hlip.q[k].segment<5>(ach::leg_q_index(side))), kGeometry);
-      const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kGeometry.hip_center_T(side) + leg.d_T);
+      const LegPose leg = leg_forward_kinematics(LegAngles(ref.hlip.q[k].segment<5>(ach::leg_q_index(side))), kLegGeometry);
+      const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kLegGeometry.hip_center_T(side) + leg.d_T);
       const Vec3& target = side == Foot::kLeft ? t.p_left_foot_W : t.p_right_foot_W;
       CHECK((p_foot - target).norm() < 1e-9);
       const Vec3 foot_x_W = internal::rot_z(t.yaw) * leg.foot_x_T();
@@ -322,5 +322,5 @@ TEST_CASE("reference_generator: inputs are checked and commands clipped", "[refe
                   cimpc::DimensionError);
   VecX q = s.q0;
   q(0) = 2.0;
-  CHECK_THROWS_AS(foot_poses_from_configuration<double>(q, kGeometry), cimpc::Error);
+  CHECK_THROWS_AS(foot_poses_from_configuration<double>(q, kLegGeometry), cimpc::Error);
 }

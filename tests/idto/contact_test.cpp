@@ -10,13 +10,14 @@
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "idto/problems.hpp"
+#include "test_utils/achilles_problem.hpp"
 
 using namespace cimpc;
 using Trajectory = std::vector<Eigen::VectorXd>;
 
 namespace {
 
-double max_abs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+using test::max_abs;
 
 // A free box with four corner spheres, resting near the ground z = 0.
 Model box_with_spheres() {
@@ -38,49 +39,16 @@ idto::SolverParameters stiff_contact() {
   return params;
 }
 
-// The standing configuration q0 of paper-config.yaml.
-Eigen::VectorXd achilles_q0() {
-  Eigen::VectorXd q(25);
-  q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501,                    //
-      0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,  //
-      -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;
-  q.head<4>().normalize();
-  return q;
-}
-
-// [HUMANOID] weights of §10.2 in v order: position / velocity / torque, terminal 10x.
+// Standing still at q0 with the [HUMANOID] weights.
 idto::ProblemDefinition achilles_standing(const Model& model, int N, double dt) {
   idto::ProblemDefinition p;
   p.num_steps = N;
   p.time_step = dt;
-  p.q_init = achilles_q0();
+  p.q_init = test::achilles_q0();
   p.v_init = Eigen::VectorXd::Zero(model.nv);
   p.q_nom.assign(N + 1, p.q_init);
   p.v_nom.assign(N + 1, p.v_init);
-  p.Qq.resize(24);
-  p.Qv.resize(24);
-  p.R.resize(24);
-  const auto set = [&](int i, double q, double v, double r) {
-    p.Qq[i] = q;
-    p.Qv[i] = v;
-    p.R[i] = r;
-  };
-  for (int i = 0; i < 3; ++i) set(i, 4.0, 0.4, 100);
-  for (int i = 3; i < 6; ++i) set(i, 1.0, 0.1, 100);
-  for (int side = 0; side < 2; ++side) {
-    const int leg = 6 + 9 * side, arm = leg + 5;
-    set(leg + 0, 0.4, 0.03, 0.001);  // hip yaw
-    set(leg + 1, 0.4, 0.03, 0.001);  // hip roll
-    set(leg + 2, 0.4, 0.03, 0.001);  // hip pitch
-    set(leg + 3, 0.3, 0.03, 0.001);  // knee
-    set(leg + 4, 0.8, 0.08, 0.0005); // ankle
-    set(arm + 0, 0.1, 0.01, 0.005);  // shoulder pitch
-    set(arm + 1, 0.1, 0.01, 0.005);  // shoulder roll
-    set(arm + 2, 0.01, 0.001, 0.005);  // shoulder (arm) yaw
-    set(arm + 3, 0.01, 0.003, 0.005);  // elbow
-  }
-  p.Qf_q = 10 * p.Qq;
-  p.Qf_v = 10 * p.Qv;
+  test::set_achilles_weights(p);
   return p;
 }
 

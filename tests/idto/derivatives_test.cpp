@@ -15,7 +15,7 @@ using Trajectory = std::vector<Eigen::VectorXd>;
 
 namespace {
 
-double max_abs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+using test::max_abs;
 
 // Central differences of the cost in the tangent space of knots 1..N.
 Eigen::VectorXd numerical_gradient(idto::TrajectoryOptimizer& opt, const Model& model,

@@ -10,6 +10,9 @@
 
 namespace cimpc::test {
 
+/// max |x_ij|, 0 for an empty matrix.
+inline double max_abs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+
 /// A problem with random positive weights, random nominal and a random trajectory near it.
 struct RandomProblem {
   idto::ProblemDefinition problem;

@@ -46,9 +46,7 @@ void fill_random_jacobian(std::mt19937& rng, BandedConstraintJacobian& J) {
   J.Jm(0).setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
-double relative_error(const Eigen::VectorXd& x, const Eigen::VectorXd& reference) {
-  return (x - reference).norm() / std::max(1.0, reference.norm());
-}
+using cimpc::test::relative_error;
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <random>
 
 #include <Eigen/Core>
@@ -7,6 +8,12 @@
 #include "cimpc/idto/penta_diagonal_matrix.hpp"
 
 namespace cimpc::test {
+
+/// |x - reference| / max(1, |reference|) (Frobenius norm).
+template <typename A, typename B>
+double relative_error(const Eigen::MatrixBase<A>& x, const Eigen::MatrixBase<B>& reference) {
+  return (x - reference).norm() / std::max(1.0, reference.norm());
+}
 
 /// Random n x n block matrix with fixed seed, entries uniform in [-1, 1].
 inline Eigen::MatrixXd random_matrix(std::mt19937& rng, int rows, int cols) {

@@ -18,9 +18,7 @@ using cimpc::idto::SparseSolver;
 
 namespace {
 
-double relative_error(const Eigen::MatrixXd& x, const Eigen::MatrixXd& reference) {
-  return (x - reference).norm() / std::max(1.0, reference.norm());
-}
+using cimpc::test::relative_error;
 
 }  // namespace
 

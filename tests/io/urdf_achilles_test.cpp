@@ -20,7 +20,6 @@ using Vec3 = Eigen::Vector3d;
 
 const std::string kOwnUrdf = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf";
 const std::string kSharedUrdf = std::string(CIMPC_SHARED_MODELS_DIR) + "/achilles_drake.urdf";
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const Model& achilles() {
   static const Model model = cimpc::io::load_urdf(kOwnUrdf);
@@ -117,7 +116,7 @@ TEST_CASE("urdf: Achilles coordinates follow the README table", "[urdf][achilles
   CHECK(model.idx_v[model.body_id("right_ankle_pitch")] == 19);
   // the free joint declares no limits
   for (int i = 0; i < 6; ++i) {
-    CHECK(model.effort_limit[i] == kInf);
+    CHECK(model.effort_limit[i] == std::numeric_limits<double>::infinity());
     CHECK(model.damping[i] == 0.0);
   }
 }

@@ -4,19 +4,12 @@
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/sim/pd_controller.hpp"
 #include "cimpc/sim/simulator.hpp"
+#include "test_utils/models.hpp"
 
 using namespace cimpc;
 using Eigen::VectorXd;
 
 namespace {
-
-VectorXd achilles_q0() {
-  VectorXd q(25);
-  q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501, 0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001,
-      0.0, 0.0, 0.0, -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;
-  q.head<4>().normalize();
-  return q;
-}
 
 // the paper's joint gains (hlip-reference.md §11.1), per velocity index
 sim::PdGains paper_gains(const Model& model) {
@@ -40,10 +33,10 @@ sim::PdGains paper_gains(const Model& model) {
 }  // namespace
 
 TEST_CASE("achilles stands on q0 under implicit PD for 2 s without falling or slipping", "[simulator][achilles]") {
-  const Model model = io::load_urdf(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf");
+  const Model model = io::load_urdf(test::achilles_urdf_path());
   sim::Simulator simulator(model, Environment::flat_ground(), sim::SimulatorParameters());
   const sim::PdGains gains = paper_gains(model);
-  const VectorXd q0 = achilles_q0();
+  const VectorXd q0 = test::achilles_q0();
   const sim::Simulator::PdTarget target{q0, VectorXd::Zero(model.nv), gains.kp, gains.kd};
   simulator.set_state(q0, VectorXd::Zero(model.nv));
   const VectorXd zero = VectorXd::Zero(model.nv);

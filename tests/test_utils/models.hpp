@@ -15,6 +15,17 @@ inline std::string achilles_urdf_path() {
   return std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf";
 }
 
+/// The standing configuration q0 of paper-config.yaml (quaternion w x y z, base position,
+/// left leg, left arm, right leg, right arm: the layout of the models README), normalized.
+inline Eigen::VectorXd achilles_q0() {
+  Eigen::VectorXd q(25);
+  q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501,                    //
+      0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,  //
+      -0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0;
+  q.head<4>().normalize();
+  return q;
+}
+
 /// Sample models every property test loops over (Crocoddyl-style).
 inline std::vector<Model> sample_models() {
   return {build_pendulum<double>(), build_double_pendulum<double>(), build_free_box<double>(),
