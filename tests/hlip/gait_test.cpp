@@ -61,8 +61,11 @@ TEST_CASE("gait: current-time clock switches at the first tick past T_SSP", "[ga
   const double expected[] = {0.36, 0.70, 1.06, 1.40};
   for (int i = 0; i < 4; ++i) CHECK(switches[i].time == Approx(expected[i]).margin(1e-9));
   for (const auto& s : switches) {
-    CHECK(s.phase_after >= -1e-9);
+    // never negative, not even by a rounding error (1.4 - 4 * 0.35 < 0 in doubles): the horizon
+    // partition rejects a negative phase
+    CHECK(s.phase_after >= 0.0);
     CHECK(s.phase_after < 0.02);
+    CHECK_NOTHROW(partition_horizon(s.phase_after, 0.05, 20, 0.35));
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -108,8 +109,11 @@ GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Sc
     next.yaw_stance = stance.yaw;
   }
 
-  // phase t_ph = t - t0 - n T_SSP, with the previous tick's time when lagged (§4.2)
-  next.phase = t_clock - next.t_start - Scalar(next.step) * params.t_ssp;
+  // phase t_ph = t - t0 - n T_SSP, with the previous tick's time when lagged (§4.2). A switch
+  // accepted within switch_tolerance of T_SSP would leave t_ph a rounding error below 0 (e.g.
+  // 1.4 - 4 * 0.35 < 0 in doubles), which the horizon partition rejects: the step has just begun
+  using std::max;
+  next.phase = max(Scalar(0), Scalar(t_clock - next.t_start - Scalar(next.step) * params.t_ssp));
   next.t_stored = t;
   next.phase_stored = next.phase;
   return next;
