@@ -58,6 +58,7 @@ mpc:                        # the CI-MPC (IDTO), Table III of the paper
 
 hlip:                       # reduced-order model and reference generator (HLIP block)
   t_ssp: 0.35               # [s] single-support duration (T_DSP = 0)
+  lagged_phase: true        # gait clock reads the previous tick's time (as coded, §4.2)
   gravity: 9.81
   z_apex: 0.08              # [m] swing apex height
   z_foot_offset: 0.0        # [m]

@@ -124,6 +124,7 @@ TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults
   const auto& h = file.reference.hlip;
   CHECK(h.hlip.t_ssp == code.reference.hlip.hlip.t_ssp);
   CHECK(file.gait.t_ssp == code.gait.t_ssp);
+  CHECK(file.gait.lagged_phase == code.gait.lagged_phase);
   CHECK(h.swing.apex_height == code.reference.hlip.swing.apex_height);
   CHECK(h.hip_bias == code.reference.hlip.hip_bias);
   CHECK(h.step_limits.ux_max == code.reference.hlip.step_limits.ux_max);
@@ -166,6 +167,8 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   CHECK(p.mpc.solver.max_iterations == 5);
   CHECK_FALSE(p.plan_turns);
   CHECK(p.mpc.num_steps == 25);
+  CHECK(p.gait.lagged_phase);
+  CHECK_FALSE(read("hlip:\n  lagged_phase: false\n").gait.lagged_phase);
   // an overlay keeps an earlier file's terminal scaling
   const sim::WalkerParameters first = read("mpc:\n  Qf_v_scaling: 2.0\n");
   const sim::WalkerParameters second =

@@ -96,6 +96,8 @@ inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
   h.hlip.t_ssp = m.get<double>("t_ssp", h.hlip.t_ssp);
   if (!(h.hlip.t_ssp > 0)) m.fail("t_ssp", "must be > 0");
   p.gait.t_ssp = h.hlip.t_ssp;  // one step duration for the clock and the planner
+  // §4.2: the clock reads the previous tick's time (as coded) or the current one
+  p.gait.lagged_phase = m.get<bool>("lagged_phase", p.gait.lagged_phase);
   h.hlip.gravity = m.get<double>("gravity", h.hlip.gravity);
   h.swing.apex_height = m.get<double>("z_apex", h.swing.apex_height);
   h.swing.ground_offset = m.get<double>("z_foot_offset", h.swing.ground_offset);
@@ -155,7 +157,7 @@ inline sim::WalkerParameters read_walker_parameters(
              p.mpc);
   }
   if (auto n = top.find("hlip")) {
-    read_hlip(n->as_map({"t_ssp", "gravity", "z_apex", "z_foot_offset", "bezier_order",
+    read_hlip(n->as_map({"t_ssp", "lagged_phase", "gravity", "z_apex", "z_foot_offset", "bezier_order",
                          "hip_bias", "ux_max", "uy_max", "vx_max", "vy_max", "wz_max_deg",
                          "z_com_lower", "z_com_upper", "vx_base_threshold",
                          "vy_base_threshold", "wz_base_threshold_deg", "blend_rho1",
