@@ -226,6 +226,8 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   const auto wall_start = std::chrono::steady_clock::now();
   const double dt = params.simulator.time_step;
   const int steps = static_cast<int>(std::round(scenario.duration / dt));
+  const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
+  result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
   double heading = 0.0;  // integrated commanded yaw
 
   // CI-MPC state (controllers proposed and mpc)
@@ -287,13 +289,16 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   };
 
   Simulator::PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+  // per-step buffers, reused: the loop allocates only when it replans or logs
+  Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
   for (int i = 0; i < steps; ++i) {
     const double t = simulator.time();
     const hlip::HlipCommand command = scenario.command_at(t);
     heading += command.wz * dt;
     try {
       // the controller's copy of the state, with estimation noise when asked (§13.6)
-      Eigen::VectorXd q_meas = simulator.q(), v_meas = simulator.v();
+      q_meas = simulator.q();
+      v_meas = simulator.v();
       if (scenario.state_noise_std > 0) {
         for (int k = 4; k < model.nq; ++k) q_meas[k] += scenario.state_noise_std * noise(rng);
         for (int k = 0; k < model.nv; ++k) v_meas[k] += scenario.state_noise_std * noise(rng);
@@ -302,7 +307,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       // PD targets hold the current pose unless the controller sets them (buffers reused)
       target.q_ref = simulator.q();
       target.v_ref.setZero();
-      Eigen::VectorXd tau_applied = scenario.push_force_at(t, model.nv);
+      scenario.push_force_at(t, tau_applied);
       const bool replan = controller == ControllerKind::kHlip || t + 1e-9 >= next_replan;
       if (replan) {
         forward_kinematics(model, data, q_meas, v_meas);
@@ -396,6 +401,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       row.v = v;
       row.tau = simulator.applied_force();
       row.command = command;
+      row.contact_force_W.reserve(contacts.size());
       for (const auto& c : contacts) row.contact_force_W.push_back(c.force_W);
       row.controller_ms = controller_ms.back();
       result.log.push_back(std::move(row));

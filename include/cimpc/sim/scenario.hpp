@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cimpc/contact/environment.hpp"
+#include "cimpc/core/assert.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/hlip3d.hpp"
 #include "cimpc/multibody/model.hpp"
@@ -61,11 +62,19 @@ struct Scenario {
     return commands.back().command;
   }
 
-  /// Generalized force of the pushes active at t (size nv; base linear rows 3..5).
-  Eigen::VectorXd push_force_at(double t, int nv) const {
-    Eigen::VectorXd tau = Eigen::VectorXd::Zero(nv);
+  /// Writes the generalized force of the pushes active at t into tau (size nv >= 6; base
+  /// linear rows 3..5, zero elsewhere). Does not allocate.
+  void push_force_at(double t, Eigen::Ref<Eigen::VectorXd> tau) const {
+    CIMPC_CHECK(tau.size() >= 6, "push_force_at: tau must have the base's 6 rows, got " << tau.size());
+    tau.setZero();
     for (const auto& p : pushes)
       if (t >= p.start && t < p.start + p.duration) tau.segment<3>(3) += p.force_W;
+  }
+
+  /// Generalized force of the pushes active at t (size nv; base linear rows 3..5).
+  Eigen::VectorXd push_force_at(double t, int nv) const {
+    Eigen::VectorXd tau(nv);
+    push_force_at(t, tau);
     return tau;
   }
 
