@@ -29,6 +29,8 @@ option(CIMPC_WITH_MUJOCO "Use MuJoCo in tests and benchmarks when it is found" O
 option(CIMPC_WERROR "Turn warnings into errors on our own targets (CI sets ON)" OFF)
 option(CIMPC_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
 option(CIMPC_NATIVE "Compile our own targets with -march=native" OFF)
+option(CIMPC_UNITY_BUILD_TESTS
+  "Compile each test module as one translation unit (its files share their template instances)" ON)
 option(CIMPC_INSTALL "Generate the install rules" ON)
 
 if(cimpc_is_top_level)
