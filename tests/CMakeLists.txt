@@ -44,8 +44,8 @@ foreach(module IN LISTS cimpc_test_modules)
     EIGEN_RUNTIME_NO_MALLOC)
   cimpc_set_warnings(${target})
   # The files of a module instantiate the same templates (TrajectoryOptimizer, the simulator,
-  # the closed loop); compiled as one unit they are instantiated once, which roughly halves the
-  # build (docs/building.md). Helpers local to a test file must then have distinct names.
+  # the closed loop); compiled as one unit they are instantiated once: the tests build in a third
+  # less time (docs/building.md). Helpers local to a test file must then have distinct names.
   if(CIMPC_UNITY_BUILD_TESTS)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
