@@ -26,16 +26,14 @@ enum class BlendPhiMode {
   kPaper,    ///< z0 term with z0_min, no clip, as the paper writes it
 };
 
-/// Blend settings. Defaults: paper-config.yaml blending and HLIP blocks, paper Table II.
+/// Blend settings. Defaults: paper-config.yaml blending and HLIP blocks, paper Table II. The
+/// command terms of P are normalized by the HLIP's CommandLimits (vx_max, vy_max, wz_max, and
+/// z0_min in paper mode), passed to blend_phi: one source for both.
 template <typename Scalar>
 struct BlendParametersTpl {
   Scalar rho1 = Scalar(5.0);  ///< [-] steepness (blending.a)
   Scalar rho2 = Scalar(0.5);  ///< [-] transition point (blending.p)
   BlendPhiMode mode = BlendPhiMode::kAsCoded;
-  Scalar vx_max = Scalar(0.7);                          ///< [m/s] HLIP.vx_max
-  Scalar vy_max = Scalar(0.3);                          ///< [m/s] HLIP.vy_max
-  Scalar wz_max = Scalar(35.0 * std::numbers::pi / 180.0);  ///< [rad/s] HLIP.wz_max
-  Scalar z0_min = Scalar(0.45);                         ///< [m] paper mode only
   Scalar vx_base_threshold = Scalar(0.5);               ///< [m/s] HLIP.vx_base_threshold
   Scalar vy_base_threshold = Scalar(0.4);               ///< [m/s] HLIP.vy_base_threshold
   Scalar wz_base_threshold = Scalar(20.0 * std::numbers::pi / 180.0);  ///< [rad/s] as coded only
@@ -57,10 +55,11 @@ Scalar blend_alpha(const Scalar& phi, const Scalar& rho1, const Scalar& rho2) {
 /// @param vx_d, vy_d, wz_d, z0_d command (clipped)
 /// @param base_vx, base_vy measured base linear velocity, world frame (v indices 3, 4)
 /// @param base_wz measured base yaw rate, world frame (v index 2); as-coded mode only
+/// @param limits  the HLIP's command limits, the normalization of the command terms
 template <typename Scalar>
 Scalar blend_phi(const Scalar& vx_d, const Scalar& vy_d, const Scalar& wz_d, const Scalar& z0_d,
                  const Scalar& base_vx, const Scalar& base_vy, const Scalar& base_wz,
-                 const BlendParametersTpl<Scalar>& params) {
+                 const CommandLimitsTpl<Scalar>& limits, const BlendParametersTpl<Scalar>& params) {
   internal::check_finite(vx_d, "vx_d");
   internal::check_finite(vy_d, "vy_d");
   internal::check_finite(wz_d, "wz_d");
@@ -72,10 +71,10 @@ Scalar blend_phi(const Scalar& vx_d, const Scalar& vy_d, const Scalar& wz_d, con
     if (!(threshold > Scalar(0))) throw ConfigError("hlip: blend thresholds must be positive");
     return (x * x) / (threshold * threshold);
   };
-  Scalar phi = term(vx_d, params.vx_max) + term(vy_d, params.vy_max) +
-               term(wz_d, params.wz_max) + term(base_vx, params.vx_base_threshold) +
+  Scalar phi = term(vx_d, limits.vx_max) + term(vy_d, limits.vy_max) +
+               term(wz_d, limits.wz_max) + term(base_vx, params.vx_base_threshold) +
                term(base_vy, params.vy_base_threshold);
-  if (params.mode == BlendPhiMode::kPaper) return phi + term(z0_d, params.z0_min);
+  if (params.mode == BlendPhiMode::kPaper) return phi + term(z0_d, limits.z0_min);
   phi += term(base_wz, params.wz_base_threshold);
   return phi > params.phi_max ? params.phi_max : phi;
 }

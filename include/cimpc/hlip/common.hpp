@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include <Eigen/Core>
@@ -28,6 +29,20 @@ constexpr Foot other_foot(Foot foot) { return foot == Foot::kLeft ? Foot::kRight
 
 /// "left" or "right", for messages.
 inline const char* foot_name(Foot foot) { return foot == Foot::kLeft ? "left" : "right"; }
+
+/// Command bounds (paper-config.yaml HLIP block). Commands outside are clipped
+/// and reported (clip_command); the blend normalizes its command terms by the same bounds.
+template <typename Scalar>
+struct CommandLimitsTpl {
+  Scalar vx_max = Scalar(0.7);                 ///< [m/s] |v_x,d| (HLIP.vx_max)
+  Scalar vy_max = Scalar(0.3);                 ///< [m/s] |v_y,d| (HLIP.vy_max)
+  Scalar wz_max = Scalar(35.0 * std::numbers::pi / 180.0); ///< [rad/s] |omega_z,d|, 35 deg/s (HLIP.wz_max)
+  Scalar z0_min = Scalar(0.45);                ///< [m] HLIP.z_com_lower
+  /// [m] HLIP.z_com_upper. The scripted experiments command 0.63, which the code did not clip:
+  /// raise this bound to reproduce them.
+  Scalar z0_max = Scalar(0.62);
+};
+using CommandLimits = CommandLimitsTpl<double>;
 
 namespace internal {
 

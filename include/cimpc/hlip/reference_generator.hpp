@@ -554,7 +554,8 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   // blend weight from commands and measured base velocities (§9)
   out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(achilles::kBaseLinearV),
                       measured.v(achilles::kBaseLinearV + 1),
-                      measured.v(achilles::kBaseAngularV + 2), params.blend);
+                      measured.v(achilles::kBaseAngularV + 2), params.hlip.command_limits,
+                      params.blend);
   out.alpha = options.alpha_override ? *options.alpha_override
                                      : blend_alpha(out.phi, params.blend.rho1, params.blend.rho2);
   out.reference = blend_references(out.alpha, out.hlip, out.standing);

@@ -113,12 +113,8 @@ inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
   h.command_limits.z0_max = m.get<double>("z_com_upper", h.command_limits.z0_max);
   if (!(h.command_limits.z0_min > 0 && h.command_limits.z0_min <= h.command_limits.z0_max))
     m.fail("z_com_lower", "must be > 0 and <= z_com_upper");
-  // the blend normalizes by the same command limits
+  // the blend normalizes its command terms by these same limits (blend_phi reads them)
   hlip::BlendParameters& b = p.reference.blend;
-  b.vx_max = h.command_limits.vx_max;
-  b.vy_max = h.command_limits.vy_max;
-  b.wz_max = h.command_limits.wz_max;
-  b.z0_min = h.command_limits.z0_min;
   b.vx_base_threshold = m.get<double>("vx_base_threshold", b.vx_base_threshold);
   b.vy_base_threshold = m.get<double>("vy_base_threshold", b.vy_base_threshold);
   b.wz_base_threshold = kDeg * m.get<double>("wz_base_threshold_deg", b.wz_base_threshold / kDeg);
