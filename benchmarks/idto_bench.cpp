@@ -5,13 +5,14 @@
 // anti-phase with a 0.8 s gait period around q0 of paper-config.yaml.
 //
 // Two settings on the same reference and warm start:
-//  - the humanoid MPC's ("achilles_N25", BM_MpcSolve/achilles_N25_3it):
+//  - the humanoid MPC's ("achilles_N25" and its "..._central_differences" variants,
+//    BM_MpcSolve/achilles_N25_3it):
 //    exactly sim::MpcParameters::paper_defaults() (the paper's weights, N, dt, Delta_0 = 10, no
 //    equality constraints: the paper relies on the base-torque penalty R = 100, idto-method.md
 //    §7). Only the reference differs from the closed loop (the walking-like one above instead
 //    of the HLIP reference). Until 2026-12-15 this was "achilles_N25_mpc_settings";
-//  - generic IDTO ("..._constrained", "..._central_differences", ...): the bench weights
-//    below, six base equality constraints (the IDTO default, banded KKT), Delta_0 = 0.1.
+//  - generic IDTO ("..._constrained"): the bench weights below, six base equality constraints
+//    (the IDTO default, banded KKT), Delta_0 = 0.1.
 //
 // The JSON context key "cimpc_simd" names the SIMD instruction sets Eigen was compiled for
 // (SSE2 in a portable x86-64 build, AVX512/FMA with -DCIMPC_NATIVE=ON on this machine).
@@ -147,21 +148,28 @@ void run_generic(benchmark::State& state, int iterations, idto::DerivativeMethod
   run(state, walking_problem(25, 0.05), paper_contact(iterations, derivatives, contact_derivatives));
 }
 
-void run_mpc(benchmark::State& state, int iterations) {
+void run_mpc(benchmark::State& state, int iterations,
+             idto::DerivativeMethod derivatives = idto::DerivativeMethod::kAnalytic,
+             idto::ContactDerivativeMethod contact_derivatives =
+                 idto::ContactDerivativeMethod::kAnalytic) {
   const sim::MpcParameters mpc = sim::MpcParameters::paper_defaults();
-  run(state, mpc_problem(mpc), mpc_solver(mpc, iterations));
+  idto::SolverParameters params = mpc_solver(mpc, iterations);
+  params.derivatives = derivatives;
+  params.contact_derivatives = contact_derivatives;
+  run(state, mpc_problem(mpc), params);
 }
 
 void BM_IdtoIteration(benchmark::State& state) { run_mpc(state, 1); }
 void BM_IdtoIterationConstrained(benchmark::State& state) {
   run_generic(state, 1, idto::DerivativeMethod::kAnalytic);
 }
+// the named iteration with finite-difference partials: whole tau, or the contact q-partial only
 void BM_IdtoIterationFiniteDifferences(benchmark::State& state) {
-  run_generic(state, 1, idto::DerivativeMethod::kCentralDifferences);
+  run_mpc(state, 1, idto::DerivativeMethod::kCentralDifferences);
 }
 void BM_IdtoIterationContactFiniteDifferences(benchmark::State& state) {
-  run_generic(state, 1, idto::DerivativeMethod::kAnalytic,
-              idto::ContactDerivativeMethod::kCentralDifferences);
+  run_mpc(state, 1, idto::DerivativeMethod::kAnalytic,
+          idto::ContactDerivativeMethod::kCentralDifferences);
 }
 void BM_MpcSolveConstrained(benchmark::State& state) {
   run_generic(state, 3, idto::DerivativeMethod::kAnalytic);
