@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)");
   app.add_option("--seed", seed, "seed of the scenario's random draws")->capture_default_str();
+  std::optional<double> push_time;
+  app.add_option("--push-time", push_time,
+                 "start of the push [s] (push and wall; default: drawn from --seed)");
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
   app.add_option("--config", configs,
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
     const cimpc::Model model = cimpc::io::load_urdf(urdf);
     cimpc::sim::Scenario scenario = cimpc::sim::make_scenario(scenario_name, seed);
     if (duration > 0) scenario.duration = duration;
+    if (push_time) scenario.set_push_start(*push_time);
     const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
     if (configs.empty()) configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
     const cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(configs);

@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "cimpc/io/urdf.hpp"
@@ -94,6 +96,18 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
   CHECK(t0 == sim::make_scenario("push", 3).pushes[0].start);  // reproducibly
   CHECK(push.push_force_at(t0 + 0.1, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
   CHECK(push.push_force_at(t0 + 0.3, 24).norm() == 0.0);
+  // a phase sweep moves the push and keeps its force and duration
+  sim::Scenario moved = push;
+  moved.set_push_start(6.5);
+  CHECK(moved.pushes[0].start == 6.5);
+  CHECK(moved.pushes[0].duration == push.pushes[0].duration);
+  CHECK(moved.push_force_at(6.6, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
+  CHECK_THROWS_WITH(moved.set_push_start(-1.0), Catch::Contains("push start must be finite and >= 0"));
+  CHECK_THROWS_WITH(moved.set_push_start(std::nan("")), Catch::Contains("push start"));
+  sim::Scenario walk = sim::make_scenario("walk");
+  CHECK_THROWS_WITH(walk.set_push_start(1.0), Catch::Contains("needs exactly one push, it has 0"));
+  moved.pushes[0].force_W.x() = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(moved.validate(), Catch::Contains("push force is not finite"));
 }
 
 TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults", "[closed_loop][yaml]") {

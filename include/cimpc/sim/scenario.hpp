@@ -78,8 +78,28 @@ struct Scenario {
     return tau;
   }
 
+  /// Moves the scenario's one push to start at `start` [s], keeping its force and duration:
+  /// for sweeps of the gait phase at which the push lands (the scenarios draw it from the seed).
+  /// @throws ConfigError if the scenario has no push or several, or start is not finite and >= 0
+  void set_push_start(double start) {
+    if (pushes.size() != 1) {
+      throw ConfigError("scenario '" + name + "': set_push_start needs exactly one push, it has " +
+                        std::to_string(pushes.size()));
+    }
+    if (!(std::isfinite(start) && start >= 0)) {
+      throw ConfigError("scenario '" + name + "': push start must be finite and >= 0, got " +
+                        std::to_string(start));
+    }
+    pushes.front().start = start;
+  }
+
   void validate() const {
     if (!(duration > 0)) throw ConfigError("scenario '" + name + "': duration must be > 0");
+    for (const Push& p : pushes) {
+      if (!(std::isfinite(p.start) && p.start >= 0 && std::isfinite(p.duration) && p.duration >= 0))
+        throw ConfigError("scenario '" + name + "': a push needs finite start >= 0 and duration >= 0");
+      if (!p.force_W.allFinite()) throw ConfigError("scenario '" + name + "': push force is not finite");
+    }
     if (commands.empty()) throw ConfigError("scenario '" + name + "': no command keyframes");
     for (std::size_t k = 1; k < commands.size(); ++k)
       if (commands[k].t < commands[k - 1].t)
