@@ -104,7 +104,7 @@ idto::ProblemDefinition mpc_problem(const sim::MpcParameters& mpc) {
 }
 
 idto::SolverParameters mpc_solver(const sim::MpcParameters& mpc, int iterations) {
-  idto::SolverParameters params = mpc.solver;  // as closed_loop.hpp's solve_mpc
+  idto::SolverParameters params = mpc.solver;  // as closed_loop.hpp's MpcController::solve
   params.max_iterations = iterations;
   return params;
 }

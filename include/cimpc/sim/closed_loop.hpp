@@ -184,6 +184,318 @@ inline double percentile(std::vector<double> values, double p) {
 
 }  // namespace internal
 
+/// The HLIP side both controllers share: feet and COM from the measured state, the gait clock,
+/// the heading hold and the whole-body reference (hlip-reference.md §1 steps 4-6). The clock and
+/// the previous leg angles carry over between calls, so call it once per controller tick.
+class HlipReferencePlanner {
+ public:
+  HlipReferencePlanner(const Model& model, const WalkerParameters& params,
+                       const hlip::ReferenceGeneratorParameters& reference)
+      : model_(model),
+        data_(model_),
+        left_foot_(model_.frame_id("left_foot")),
+        right_foot_(model_.frame_id("right_foot")),
+        reference_params_(reference),
+        gait_(params.gait),
+        q_standing_(params.q_standing),
+        heading_gain_(params.heading_gain) {}
+
+  /// The reference at time t from the measured q, v. The yaw-rate command is steered toward
+  /// heading, the integral of the commanded yaw rate (WalkerParameters::heading_gain).
+  /// Allocates the reference; valid until the next call.
+  const hlip::WholeBodyReference& plan(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                       const hlip::HlipCommand& command, double heading) {
+    forward_kinematics(model_, data_, q, v);
+    update_frame_placements(model_, data_);
+    center_of_mass(model_, data_, true);
+    const hlip::FootPose left{data_.X_WF[left_foot_].p, internal::yaw_of(data_.X_WF[left_foot_].R)};
+    const hlip::FootPose right{data_.X_WF[right_foot_].p, internal::yaw_of(data_.X_WF[right_foot_].R)};
+    clock_ = hlip::tick_gait_clock(clock_, t, left, right, gait_);
+    const hlip::MeasuredState measured{q, v, data_.com, data_.v_com};
+    hlip::HlipCommand steered = command;
+    steered.wz += heading_gain_ * std::remainder(heading - internal::yaw_of(data_.X_WB[1].R), 2 * M_PI);
+    reference_ = hlip::make_whole_body_reference(clock_, measured, steered, q_standing_,
+                                                 reference_params_, previous_legs_);
+    previous_legs_ = reference_.last_legs;
+    return reference_;
+  }
+
+  const Model& model() const { return model_; }
+
+ private:
+  Model model_;
+  Data data_;
+  int left_foot_, right_foot_;
+  hlip::ReferenceGeneratorParameters reference_params_;
+  hlip::GaitParameters gait_;
+  Eigen::VectorXd q_standing_;
+  double heading_gain_;
+  hlip::GaitClock clock_;
+  std::optional<hlip::LegAnglesPair> previous_legs_;
+  hlip::WholeBodyReference reference_;
+};
+
+/// What run_closed_loop asks of a controller at every simulator step: read the measured state
+/// and the command, replan when due, and set the step's joint PD target and feed-forward (the
+/// simulator's implicit PD does the tracking, hlip-reference.md §11.1).
+class WalkingController {
+ public:
+  virtual ~WalkingController() = default;
+
+  /// @param t time of the step; q, v the measured state (with the scenario's noise, §13.6)
+  /// @param heading the integral of the commanded yaw rate
+  /// @param target arrives holding the current pose; the controller sets the joints' q_ref, v_ref
+  /// @param tau arrives holding the disturbances; the controller adds its joint feed-forward
+  /// @return whether it replanned: the steps whose time solve_ms_* report
+  virtual bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                      const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
+                      Eigen::Ref<Eigen::VectorXd> tau) = 0;
+};
+
+/// HLIP-only baseline (§12): the reference over 3 knots 5 ms apart at every step; knot 0 and
+/// its forward difference to knot 1 are the leg targets, arms at zero, no feed-forward.
+class HlipController final : public WalkingController {
+ public:
+  HlipController(const Model& model, const WalkerParameters& params)
+      : planner_(model, params, params.reference), ref_dt_(params.reference.options.dt) {}
+
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+              const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
+              Eigen::Ref<Eigen::VectorXd> /*tau*/) override {
+    const hlip::ReferenceTrajectory& ref = planner_.plan(t, q, v, command, heading).reference;
+    const Eigen::VectorXd &q0 = ref.q[0], &q1 = ref.q[1];
+    for (int leg_q : {7, 16}) {
+      target.q_ref.segment<5>(leg_q) = q0.segment<5>(leg_q);
+      target.v_ref.segment<5>(leg_q - 1) = (q1.segment<5>(leg_q) - q0.segment<5>(leg_q)) / ref_dt_;
+    }
+    for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
+    return true;
+  }
+
+ private:
+  HlipReferencePlanner planner_;
+  double ref_dt_;
+};
+
+/// CI-MPC (§10): every replan period IDTO tracks the reference from the measured state,
+/// warm-started from the previous plan; at every step the plan at that time gives the joints'
+/// PD target and tau* as feed-forward (§11.1). ControllerKind::kProposed and kMpc differ only
+/// in the reference: blended by alpha(phi), or the standing one (alpha = 0).
+class MpcController final : public WalkingController {
+ public:
+  /// @param environment what the MPC's contact model knows (Scenario::controller_environment)
+  /// @param standing_only the reference's alpha fixed at 0 (ControllerKind::kMpc)
+  MpcController(const Model& model, const Environment& environment, const WalkerParameters& params,
+                bool standing_only)
+      : planner_(model, params, reference_parameters(params, standing_only)),
+        environment_(environment),
+        mpc_(params.mpc),
+        plan_q_(model.nq),
+        plan_v_(model.nv),
+        plan_tau_(model.nv) {}
+
+  /// The reference generator's settings for the MPC: N + 1 knots mpc.time_step apart, turns
+  /// planned when WalkerParameters::plan_turns.
+  static hlip::ReferenceGeneratorParameters reference_parameters(const WalkerParameters& params,
+                                                                 bool standing_only) {
+    hlip::ReferenceGeneratorParameters r = params.reference;
+    r.options = hlip::ReferenceOptions();
+    r.hlip.plan_turns = params.plan_turns;
+    if (params.plan_turns) {
+      r.options.base_mode = hlip::BaseReferenceMode::kTurning;
+      r.options.base_angular_velocity = hlip::BaseAngularVelocity::kFromBaseReference;
+    }
+    r.options.num_intervals = params.mpc.num_steps;
+    r.options.dt = params.mpc.time_step;
+    if (standing_only) r.options.alpha_override = 0.0;
+    return r;
+  }
+
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+              const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
+              Eigen::Ref<Eigen::VectorXd> tau) override {
+    const bool replan = t + 1e-9 >= next_replan_;
+    if (replan) {
+      const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
+      solve(q, v, ref.reference.q, ref.reference.v, t);
+      next_replan_ += mpc_.replan_period;
+    }
+    const Model& model = planner_.model();
+    idto::interpolate_solution(model, solution_, mpc_.time_step, t - t_solve_, plan_q_, plan_v_,
+                               plan_tau_);
+    target.q_ref.tail(model.nq - 7) = plan_q_.tail(model.nq - 7);
+    target.v_ref.tail(model.nv - 6) = plan_v_.tail(model.nv - 6);
+    tau.tail(model.nv - 6) += plan_tau_.tail(model.nv - 6);
+    return replan;
+  }
+
+ private:
+  /// The first solve builds the optimizer and starts from the reference; later ones start from
+  /// the previous plan at (now - its solve time) + k dt.
+  void solve(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             const std::vector<Eigen::VectorXd>& q_nom, const std::vector<Eigen::VectorXd>& v_nom,
+             double now) {
+    const Model& model = planner_.model();
+    const int N = mpc_.num_steps;
+    std::vector<Eigen::VectorXd> guess(N + 1);
+    if (!optimizer_) {
+      idto::ProblemDefinition problem;
+      problem.num_steps = N;
+      problem.time_step = mpc_.time_step;
+      problem.q_init = q;
+      problem.v_init = v;
+      problem.q_nom = q_nom;
+      problem.v_nom = v_nom;
+      problem.Qq = mpc_.Qq;
+      problem.Qv = mpc_.Qv;
+      problem.R = mpc_.R;
+      problem.Qf_q = mpc_.Qf_q;
+      problem.Qf_v = mpc_.Qf_v;
+      idto::SolverParameters solver = mpc_.solver;
+      solver.max_iterations = mpc_.iterations;
+      optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, solver);
+      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
+    } else {
+      optimizer_->set_initial_state(q, v);
+      optimizer_->set_nominal(q_nom, v_nom);
+      Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
+      for (int k = 0; k <= N; ++k) {
+        guess[k].resize(model.nq);
+        idto::interpolate_solution(model, solution_, mpc_.time_step,
+                                   now - t_solve_ + k * mpc_.time_step, guess[k], v_tmp, tau_tmp);
+      }
+    }
+    guess[0] = q;
+    optimizer_->set_initial_guess(guess);
+    optimizer_->solve(solution_, stats_);
+    t_solve_ = now;
+  }
+
+  HlipReferencePlanner planner_;
+  Environment environment_;
+  MpcParameters mpc_;
+  std::unique_ptr<idto::TrajectoryOptimizer> optimizer_;  ///< built at the first solve
+  idto::Solution solution_;
+  idto::SolverStats stats_;
+  double next_replan_ = 0.0, t_solve_ = 0.0;
+  Eigen::VectorXd plan_q_, plan_v_, plan_tau_;  ///< the plan at the current step
+};
+
+/// The controller of a kind. The MPC's model is `model` as given: it never sees the
+/// simulator's mass errors or terrain.
+inline std::unique_ptr<WalkingController> make_controller(ControllerKind kind, const Model& model,
+                                                          const Scenario& scenario,
+                                                          const WalkerParameters& params) {
+  if (kind == ControllerKind::kHlip) return std::make_unique<HlipController>(model, params);
+  return std::make_unique<MpcController>(model, scenario.controller_environment, params,
+                                         kind == ControllerKind::kMpc);
+}
+
+/// The scores of a run (§13), accumulated after each simulator step: touchdowns heel or toe
+/// first, base v_x error in the hold window, hand contact, and the controller's replan times.
+class RunMetrics {
+ public:
+  /// @param sphere_names the model's contact spheres: "left*" / "right*" named "*heel*" or
+  ///        "*toe*" are the feet, the others hands
+  /// @param hold_start, hold_end the window in which v_x tracking is scored [s]
+  /// @param expected_replans room reserved for the replan times
+  RunMetrics(const std::vector<std::string>& sphere_names, double hold_start, double hold_end,
+             std::size_t expected_replans = 0)
+      : was_active_(sphere_names.size(), false), hold_start_(hold_start), hold_end_(hold_end) {
+    for (int s = 0; s < static_cast<int>(sphere_names.size()); ++s) {
+      const std::string& n = sphere_names[s];
+      const int side = n.rfind("left", 0) == 0 ? 0 : 1;
+      if (n.find("heel") != std::string::npos) heel_index_[side] = s;
+      else if (n.find("toe") != std::string::npos) toe_index_[side] = s;
+      else hand_index_.push_back(s);
+    }
+    controller_ms_.reserve(expected_replans);
+  }
+
+  void add_controller_time(double ms) { controller_ms_.push_back(ms); }
+  /// time of the last replan [ms], 0 before the first
+  double last_controller_ms() const { return controller_ms_.empty() ? 0.0 : controller_ms_.back(); }
+
+  /// After the step that started at t under command; heading is the commanded yaw integral,
+  /// v and contacts the state after the step. Does not allocate.
+  void add_step(double t, const hlip::HlipCommand& command, double heading, const Eigen::VectorXd& v,
+                const std::vector<SphereContact>& contacts) {
+    CIMPC_CHECK_SIZE(contacts.size(), was_active_.size(), "contacts");
+    // touchdowns: a foot with neither sphere in contact before, one (not both) now
+    for (int side = 0; side < 2; ++side) {
+      const int h = heel_index_[side], k = toe_index_[side];
+      if (h < 0 || k < 0) continue;
+      const bool was_airborne = !was_active_[h] && !was_active_[k];
+      if (!was_airborne || !(contacts[h].active || contacts[k].active)) continue;
+      if (contacts[h].active && contacts[k].active) continue;  // flat landing: neither
+      if (command.vx > 0.05) {
+        ++forward_touchdowns_;
+        if (contacts[h].active) ++heel_first_;
+      } else if (command.vx < -0.05) {
+        ++backward_touchdowns_;
+        if (contacts[k].active) ++toe_first_;
+      }
+    }
+    for (int s : hand_index_)
+      if (contacts[s].active) hand_contact_ = true;
+    for (std::size_t s = 0; s < contacts.size(); ++s) was_active_[s] = contacts[s].active;
+    // velocity tracking in the hold phase: base vx in the commanded heading frame
+    if (t >= hold_start_ && t < hold_end_) {
+      const double vx_heading = std::cos(heading) * v[3] + std::sin(heading) * v[4];
+      const double err = vx_heading - command.vx;
+      vx_abs_error_sum_ += std::abs(err);
+      vx_sq_error_sum_ += err * err;
+      ++hold_samples_;
+    }
+  }
+
+  /// Writes the touchdown, hold-window, hand-contact and controller-time fields of s.
+  void summarize(RunSummary& s) const {
+    s.forward_touchdowns = forward_touchdowns_;
+    s.backward_touchdowns = backward_touchdowns_;
+    s.hand_contact = hand_contact_;
+    if (hold_samples_ > 0) {
+      s.mean_abs_vx_error_hold = vx_abs_error_sum_ / hold_samples_;
+      s.rms_vx_error_hold = std::sqrt(vx_sq_error_sum_ / hold_samples_);
+    }
+    if (forward_touchdowns_ > 0) s.heel_first_fraction = double(heel_first_) / forward_touchdowns_;
+    if (backward_touchdowns_ > 0) s.toe_first_fraction = double(toe_first_) / backward_touchdowns_;
+    s.controller_ms_p50 = internal::percentile(controller_ms_, 0.50);
+    s.controller_ms_p99 = internal::percentile(controller_ms_, 0.99);
+    s.controller_ms_max =
+        controller_ms_.empty() ? 0.0 : *std::max_element(controller_ms_.begin(), controller_ms_.end());
+  }
+
+ private:
+  std::vector<bool> was_active_;  ///< per sphere, after the previous step
+  int heel_index_[2] = {-1, -1}, toe_index_[2] = {-1, -1};
+  std::vector<int> hand_index_;
+  double hold_start_, hold_end_;
+  int forward_touchdowns_ = 0, backward_touchdowns_ = 0, heel_first_ = 0, toe_first_ = 0;
+  bool hand_contact_ = false;
+  double vx_abs_error_sum_ = 0, vx_sq_error_sum_ = 0;
+  int hold_samples_ = 0;
+  std::vector<double> controller_ms_;
+};
+
+namespace internal {
+
+/// A log row of the simulator's state after a step.
+inline LogRow log_row(const Simulator& simulator, const hlip::HlipCommand& command, double controller_ms) {
+  LogRow row;
+  row.t = simulator.time();
+  row.q = simulator.q();
+  row.v = simulator.v();
+  row.tau = simulator.applied_force();
+  row.command = command;
+  row.contact_force_W.reserve(simulator.contacts().size());
+  for (const auto& c : simulator.contacts()) row.contact_force_W.push_back(c.force_W);
+  row.controller_ms = controller_ms;
+  return row;
+}
+
+}  // namespace internal
+
 /// Runs a scenario in closed loop: controller -> implicit joint PD in the simulator.
 /// Every error of the simulator or the controller ends the run as a fall, with its message
 /// (hlip-reference.md §13: any early stop counts as a fall).
@@ -194,99 +506,24 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
   CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
   CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
-  const Model plant = scale_link_masses(model, scenario.link_mass_scale);
-  Simulator simulator(plant, scenario.environment, params.simulator);
+  Simulator simulator(scale_link_masses(model, scenario.link_mass_scale), scenario.environment,
+                      params.simulator);
   simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
-  Data data(model);
-  std::mt19937 rng(scenario.seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  const int left_foot = model.frame_id("left_foot"), right_foot = model.frame_id("right_foot");
-  const int ns = static_cast<int>(model.contact_spheres.size());
-
-  RunResult result;
-  for (const auto& s : model.contact_spheres) result.sphere_names.push_back(s.name);
-  hlip::GaitClock clock;
-  std::optional<hlip::LegAnglesPair> previous_legs;
-  std::vector<double> controller_ms;
-  std::vector<bool> was_active(ns, false);
-  // touchdown bookkeeping per foot: which of heel/toe touched first after a flight phase
-  std::vector<int> heel_index(2, -1), toe_index(2, -1), hand_index;
-  for (int s = 0; s < ns; ++s) {
-    const std::string& n = model.contact_spheres[s].name;
-    const int side = n.rfind("left", 0) == 0 ? 0 : 1;
-    if (n.find("heel") != std::string::npos) heel_index[side] = s;
-    else if (n.find("toe") != std::string::npos) toe_index[side] = s;
-    else hand_index.push_back(s);
-  }
-  int heel_first = 0, toe_first = 0;
-  double vx_abs_error_sum = 0, vx_sq_error_sum = 0;
-  int hold_samples = 0;
-  double next_log = 0;
-  const Eigen::VectorXd q_start = simulator.q();
-  const auto wall_start = std::chrono::steady_clock::now();
+  const std::unique_ptr<WalkingController> ctrl = make_controller(controller, model, scenario, params);
   const double dt = params.simulator.time_step;
   const int steps = static_cast<int>(std::round(scenario.duration / dt));
+  RunResult result;
+  for (const auto& s : model.contact_spheres) result.sphere_names.push_back(s.name);
+  RunMetrics metrics(result.sphere_names, scenario.hold_start, scenario.hold_end,
+                     static_cast<std::size_t>(steps));
   const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
   result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
+  std::mt19937 rng(scenario.seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const Eigen::VectorXd q_start = simulator.q();
+  const auto wall_start = std::chrono::steady_clock::now();
   double heading = 0.0;  // integrated commanded yaw
-
-  // CI-MPC state (controllers proposed and mpc)
-  hlip::ReferenceGeneratorParameters mpc_reference = params.reference;
-  mpc_reference.options = hlip::ReferenceOptions();
-  mpc_reference.hlip.plan_turns = params.plan_turns;
-  if (params.plan_turns) {
-    mpc_reference.options.base_mode = hlip::BaseReferenceMode::kTurning;
-    mpc_reference.options.base_angular_velocity = hlip::BaseAngularVelocity::kFromBaseReference;
-  }
-  mpc_reference.options.num_intervals = params.mpc.num_steps;
-  mpc_reference.options.dt = params.mpc.time_step;
-  if (controller == ControllerKind::kMpc) mpc_reference.options.alpha_override = 0.0;
-  Eigen::VectorXd hlip_q0 = params.q_standing, hlip_q1 = params.q_standing;
-  Eigen::VectorXd plan_q(model.nq), plan_v(model.nv), plan_tau(model.nv);
-  double next_replan = 0.0, t_solve = 0.0;
-  std::unique_ptr<idto::TrajectoryOptimizer> optimizer;
-  idto::Solution mpc_solution;
-  idto::SolverStats mpc_stats;
-  const Model mpc_model = model;  // the MPC's model never sees mass errors or terrain
-  auto solve_mpc = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                       const std::vector<Eigen::VectorXd>& q_nom,
-                       const std::vector<Eigen::VectorXd>& v_nom, double now) {
-    const int N = params.mpc.num_steps;
-    std::vector<Eigen::VectorXd> guess(N + 1);
-    if (!optimizer) {
-      idto::ProblemDefinition problem;
-      problem.num_steps = N;
-      problem.time_step = params.mpc.time_step;
-      problem.q_init = q;
-      problem.v_init = v;
-      problem.q_nom = q_nom;
-      problem.v_nom = v_nom;
-      problem.Qq = params.mpc.Qq;
-      problem.Qv = params.mpc.Qv;
-      problem.R = params.mpc.R;
-      problem.Qf_q = params.mpc.Qf_q;
-      problem.Qf_v = params.mpc.Qf_v;
-      idto::SolverParameters solver = params.mpc.solver;
-      solver.max_iterations = params.mpc.iterations;
-      optimizer = std::make_unique<idto::TrajectoryOptimizer>(
-          mpc_model, scenario.controller_environment, problem, solver);
-      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
-    } else {
-      optimizer->set_initial_state(q, v);
-      optimizer->set_nominal(q_nom, v_nom);
-      // warm start: the previous plan at (now - its solve time) + k dt
-      Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
-      for (int k = 0; k <= N; ++k) {
-        guess[k].resize(model.nq);
-        idto::interpolate_solution(model, mpc_solution, params.mpc.time_step,
-                                   now - t_solve + k * params.mpc.time_step, guess[k], v_tmp, tau_tmp);
-      }
-    }
-    guess[0] = q;
-    optimizer->set_initial_guess(guess);
-    optimizer->solve(mpc_solution, mpc_stats);
-    t_solve = now;
-  };
+  double next_log = 0;
 
   Simulator::PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
@@ -308,50 +545,9 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       target.q_ref = simulator.q();
       target.v_ref.setZero();
       scenario.push_force_at(t, tau_applied);
-      const bool replan = controller == ControllerKind::kHlip || t + 1e-9 >= next_replan;
-      if (replan) {
-        forward_kinematics(model, data, q_meas, v_meas);
-        update_frame_placements(model, data);
-        center_of_mass(model, data, true);
-        const hlip::FootPose left{data.X_WF[left_foot].p, internal::yaw_of(data.X_WF[left_foot].R)};
-        const hlip::FootPose right{data.X_WF[right_foot].p, internal::yaw_of(data.X_WF[right_foot].R)};
-        clock = hlip::tick_gait_clock(clock, t, left, right, params.gait);
-        const hlip::MeasuredState measured{q_meas, v_meas, data.com, data.v_com};
-        hlip::HlipCommand steered = command;
-        steered.wz += params.heading_gain *
-                      std::remainder(heading - internal::yaw_of(data.X_WB[1].R), 2 * M_PI);
-        const hlip::WholeBodyReference ref = hlip::make_whole_body_reference(
-            clock, measured, steered, params.q_standing,
-            controller == ControllerKind::kHlip ? params.reference : mpc_reference, previous_legs);
-        previous_legs = ref.last_legs;
-        if (controller == ControllerKind::kHlip) {
-          hlip_q0 = ref.reference.q[0];
-          hlip_q1 = ref.reference.q[1];
-        } else {
-          solve_mpc(q_meas, v_meas, ref.reference.q, ref.reference.v, t);
-          next_replan += params.mpc.replan_period;
-        }
-      }
-      if (controller == ControllerKind::kHlip) {
-        // knot 0 and its forward difference to knot 1 on the legs; arms at zero (§12)
-        const double ref_dt = params.reference.options.dt;
-        for (int leg_q : {7, 16}) {
-          target.q_ref.segment<5>(leg_q) = hlip_q0.segment<5>(leg_q);
-          target.v_ref.segment<5>(leg_q - 1) =
-              (hlip_q1.segment<5>(leg_q) - hlip_q0.segment<5>(leg_q)) / ref_dt;
-        }
-        for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
-      } else {
-        // the plan at this time: joints tracked by PD with tau* as feed-forward (§11.1)
-        idto::interpolate_solution(model, mpc_solution, params.mpc.time_step, t - t_solve,
-                                   plan_q, plan_v, plan_tau);
-        target.q_ref.tail(model.nq - 7) = plan_q.tail(model.nq - 7);
-        target.v_ref.tail(model.nv - 6) = plan_v.tail(model.nv - 6);
-        tau_applied.tail(model.nv - 6) += plan_tau.tail(model.nv - 6);
-      }
       // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report
-      if (replan)
-        controller_ms.push_back(
+      if (ctrl->update(t, q_meas, v_meas, command, heading, target, tau_applied))
+        metrics.add_controller_time(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count());
       simulator.step(tau_applied, &target);
     } catch (const std::exception& e) {
@@ -359,52 +555,14 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       result.summary.failure = e.what();
       break;
     }
-    const Eigen::VectorXd& q = simulator.q();
-    const Eigen::VectorXd& v = simulator.v();
-    if (q[6] < params.fall_height) {
+    if (simulator.q()[6] < params.fall_height) {
       result.summary.fell = true;
       result.summary.failure = "torso origin below " + std::to_string(params.fall_height) + " m";
       break;
     }
-    // touchdowns: a foot with neither sphere in contact before, one or both now
-    const auto& contacts = simulator.contacts();
-    for (int side = 0; side < 2; ++side) {
-      const int h = heel_index[side], k = toe_index[side];
-      if (h < 0 || k < 0) continue;
-      const bool was_airborne = !was_active[h] && !was_active[k];
-      if (!was_airborne || !(contacts[h].active || contacts[k].active)) continue;
-      if (contacts[h].active && contacts[k].active) continue;  // flat landing: neither
-      const bool forward = command.vx > 0.05, backward = command.vx < -0.05;
-      if (forward) {
-        ++result.summary.forward_touchdowns;
-        if (contacts[h].active) ++heel_first;
-      } else if (backward) {
-        ++result.summary.backward_touchdowns;
-        if (contacts[k].active) ++toe_first;
-      }
-    }
-    for (int s : hand_index)
-      if (contacts[s].active) result.summary.hand_contact = true;
-    for (int s = 0; s < ns; ++s) was_active[s] = contacts[s].active;
-    // velocity tracking in the hold phase: base vx in the commanded heading frame
-    if (t >= scenario.hold_start && t < scenario.hold_end) {
-      const double vx_heading = std::cos(heading) * v[3] + std::sin(heading) * v[4];
-      const double err = vx_heading - command.vx;
-      vx_abs_error_sum += std::abs(err);
-      vx_sq_error_sum += err * err;
-      ++hold_samples;
-    }
+    metrics.add_step(t, command, heading, simulator.v(), simulator.contacts());
     if (t + 1e-12 >= next_log) {
-      LogRow row;
-      row.t = simulator.time();
-      row.q = q;
-      row.v = v;
-      row.tau = simulator.applied_force();
-      row.command = command;
-      row.contact_force_W.reserve(contacts.size());
-      for (const auto& c : contacts) row.contact_force_W.push_back(c.force_W);
-      row.controller_ms = controller_ms.back();
-      result.log.push_back(std::move(row));
+      result.log.push_back(internal::log_row(simulator, command, metrics.last_controller_ms()));
       next_log += params.log_period;
       if (progress) progress(simulator.time());
     }
@@ -412,18 +570,11 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   RunSummary& s = result.summary;
+  metrics.summarize(s);
   s.duration_s = simulator.time();
   s.distance_m = (simulator.q().segment<2>(4) - q_start.segment<2>(4)).norm();
-  if (hold_samples > 0) {
-    s.mean_abs_vx_error_hold = vx_abs_error_sum / hold_samples;
-    s.rms_vx_error_hold = std::sqrt(vx_sq_error_sum / hold_samples);
-  }
-  if (s.forward_touchdowns > 0) s.heel_first_fraction = double(heel_first) / s.forward_touchdowns;
-  if (s.backward_touchdowns > 0) s.toe_first_fraction = double(toe_first) / s.backward_touchdowns;
-  s.controller_ms_p50 = internal::percentile(controller_ms, 0.50);
-  s.controller_ms_p99 = internal::percentile(controller_ms, 0.99);
-  s.controller_ms_max = controller_ms.empty() ? 0.0 : *std::max_element(controller_ms.begin(), controller_ms.end());
   s.real_time_factor = wall_s > 0 ? s.duration_s / wall_s : 0.0;
+  Data data(model);
   forward_kinematics(model, data, simulator.q());
   const double yaw = internal::yaw_of(data.X_WB[1].R);
   s.final_heading_error_deg = std::abs(std::remainder(yaw - heading, 2 * M_PI)) * 180.0 / M_PI;
