@@ -252,8 +252,9 @@ class WalkingController {
                       Eigen::Ref<Eigen::VectorXd> tau) = 0;
 };
 
-/// HLIP-only baseline (§12): the reference over 3 knots 5 ms apart at every step; knot 0 and
-/// its forward difference to knot 1 are the leg targets, arms at zero, no feed-forward.
+/// HLIP-only baseline (§12): the reference at every step (WalkerParameters::reference, 3 knots
+/// 5 ms apart); knot 0 and its forward difference to knot 1 are the leg targets, arms at zero,
+/// no feed-forward.
 class HlipController final : public WalkingController {
  public:
   HlipController(const Model& model, const WalkerParameters& params)
@@ -480,6 +481,27 @@ class RunMetrics {
 
 namespace internal {
 
+/// The controller's copy of the state: the simulator's, with Gaussian estimation noise on all
+/// but the quaternion when the scenario asks (§13.6). Does not allocate.
+class StateMeasurement {
+ public:
+  StateMeasurement(double noise_std, unsigned seed) : noise_std_(noise_std), rng_(seed) {}
+
+  void read(const Simulator& simulator, Eigen::VectorXd& q, Eigen::VectorXd& v) {
+    q = simulator.q();
+    v = simulator.v();
+    if (noise_std_ > 0) {
+      for (int k = 4; k < q.size(); ++k) q[k] += noise_std_ * noise_(rng_);
+      for (int k = 0; k < v.size(); ++k) v[k] += noise_std_ * noise_(rng_);
+    }
+  }
+
+ private:
+  double noise_std_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
 /// A log row of the simulator's state after a step.
 inline LogRow log_row(const Simulator& simulator, const hlip::HlipCommand& command, double controller_ms) {
   LogRow row;
@@ -518,8 +540,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
                      static_cast<std::size_t>(steps));
   const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
   result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
-  std::mt19937 rng(scenario.seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
+  internal::StateMeasurement measurement(scenario.state_noise_std, scenario.seed);
   const Eigen::VectorXd q_start = simulator.q();
   const auto wall_start = std::chrono::steady_clock::now();
   double heading = 0.0;  // integrated commanded yaw
@@ -533,13 +554,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
     const hlip::HlipCommand command = scenario.command_at(t);
     heading += command.wz * dt;
     try {
-      // the controller's copy of the state, with estimation noise when asked (§13.6)
-      q_meas = simulator.q();
-      v_meas = simulator.v();
-      if (scenario.state_noise_std > 0) {
-        for (int k = 4; k < model.nq; ++k) q_meas[k] += scenario.state_noise_std * noise(rng);
-        for (int k = 0; k < model.nv; ++k) v_meas[k] += scenario.state_noise_std * noise(rng);
-      }
+      measurement.read(simulator, q_meas, v_meas);
       const auto tic = std::chrono::steady_clock::now();
       // PD targets hold the current pose unless the controller sets them (buffers reused)
       target.q_ref = simulator.q();
