@@ -205,3 +205,89 @@ TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[close
   CHECK(terrain.environment.spheres.size() == 40);
   CHECK(terrain.controller_environment.spheres.empty());
 }
+
+TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands first", "[closed_loop][metrics]") {
+  // feet left (0, 1), right (2, 3); sphere 4 is a hand
+  sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe", "left_hand"}, 1.0, 3.0);
+  std::vector<sim::SphereContact> contacts(5);
+  hlip::HlipCommand command;
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(24);
+  double t = 0.0;
+  const auto step = [&](std::initializer_list<int> active, double vx) {
+    for (auto& c : contacts) c.active = false;
+    for (int s : active) contacts[s].active = true;
+    command.vx = vx;
+    metrics.add_step(t, command, 0.0, v, contacts);
+    t += 0.5;
+  };
+  step({}, 0.5);
+  step({0}, 0.5);        // left heel first, walking forward
+  step({0, 1}, 0.5);     // the rest of the same landing
+  step({0, 1, 3}, 0.5);  // right toe first
+  step({3}, 0.5);        // left foot lifts
+  step({0, 1, 3}, 0.5);  // flat landing: neither heel nor toe first
+  step({0, 1}, -0.3);    // right foot lifts
+  step({0, 1, 3}, -0.3); // right toe first, walking backward
+  step({3}, 0.0);
+  step({0, 3, 4}, 0.0);  // no touchdown counted at a near-zero command; a hand touches
+  sim::RunSummary s;
+  metrics.summarize(s);
+  CHECK(s.forward_touchdowns == 2);
+  CHECK(s.heel_first_fraction == 0.5);
+  CHECK(s.backward_touchdowns == 1);
+  CHECK(s.toe_first_fraction == 1.0);
+  CHECK(s.hand_contact);
+}
+
+TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan times", "[closed_loop][metrics]") {
+  sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 1.0, 2.0);
+  const std::vector<sim::SphereContact> contacts(4);
+  hlip::HlipCommand command;
+  command.vx = 0.5;
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(24);
+  v[3] = 9.0;  // outside the window: not scored
+  metrics.add_step(0.5, command, 0.0, v, contacts);
+  v[3] = 0.6;  // error +0.1 along the heading
+  metrics.add_step(1.0, command, 0.0, v, contacts);
+  v[3] = 0.0;
+  v[4] = 0.2;  // heading 90 deg: v_x in that frame is the world v_y, error -0.3
+  metrics.add_step(1.5, command, M_PI / 2, v, contacts);
+  metrics.add_step(2.0, command, 0.0, v, contacts);  // the window is half-open
+  CHECK(metrics.last_controller_ms() == 0.0);
+  for (double ms : {5.0, 1.0, 4.0, 2.0, 3.0}) metrics.add_controller_time(ms);
+  CHECK(metrics.last_controller_ms() == 3.0);
+  sim::RunSummary s;
+  metrics.summarize(s);
+  CHECK(s.mean_abs_vx_error_hold == Approx(0.2));
+  CHECK(s.rms_vx_error_hold == Approx(std::sqrt(0.05)));
+  CHECK(s.forward_touchdowns == 0);
+  CHECK(s.heel_first_fraction == 0.0);
+  CHECK_FALSE(s.hand_contact);
+  CHECK(s.controller_ms_p50 == 3.0);
+  CHECK(s.controller_ms_p99 == Approx(4.96));
+  CHECK(s.controller_ms_max == 5.0);
+}
+
+TEST_CASE("closed loop: between replans the MPC controller and the metrics do not allocate", "[closed_loop][mpc][no_malloc]") {
+  const Model model = achilles();
+  const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
+  sim::MpcController mpc(model, Environment::flat_ground(), params, /*standing_only=*/false);
+  const hlip::HlipCommand command = sim::make_scenario("stand").command_at(0.0);
+  const Eigen::VectorXd q = params.q_standing, v = Eigen::VectorXd::Zero(model.nv);
+  sim::Simulator::PdTarget target{q, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv);
+  CHECK(mpc.update(0.0, q, v, command, 0.0, target, tau));  // the first step plans
+  std::vector<std::string> names;
+  for (const auto& s : model.contact_spheres) names.push_back(s.name);
+  sim::RunMetrics metrics(names, 0.0, 1.0, 10);
+  const std::vector<sim::SphereContact> contacts(names.size());
+  tau.setZero();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const bool replanned = mpc.update(0.001, q, v, command, 0.0, target, tau);
+  metrics.add_step(0.001, command, 0.0, v, contacts);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK_FALSE(replanned);  // next replan at 20 ms
+  CHECK(target.q_ref.allFinite());
+  CHECK(tau.head<6>().norm() == 0.0);  // feed-forward on the joints only
+  CHECK(tau.tail(18).norm() > 1.0);    // the knees carry the weight
+}
