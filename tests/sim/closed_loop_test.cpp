@@ -150,7 +150,7 @@ TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults
   CHECK(file.heading_gain == code.heading_gain);
 }
 
-TEST_CASE("closed loop: tuned.yaml changes only the base horizontal velocity weight", "[closed_loop][yaml]") {
+TEST_CASE("closed loop: tuned.yaml changes only the base velocity weight and the MPC's contact k, mu", "[closed_loop][yaml]") {
   const std::string dir = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/";
   const sim::WalkerParameters tuned =
       io::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "tuned.yaml"});
@@ -162,6 +162,15 @@ TEST_CASE("closed loop: tuned.yaml changes only the base horizontal velocity wei
   CHECK(tuned.mpc.Qq == paper.mpc.Qq);
   CHECK(tuned.mpc.R == paper.mpc.R);
   CHECK(tuned.kp == paper.kp);
+  const auto& contact = tuned.mpc.solver.contact;
+  const auto& paper_contact = paper.mpc.solver.contact;
+  CHECK(contact.stiffness == 3500.0);
+  CHECK(contact.friction_coefficient == 0.65);
+  CHECK(contact.smoothing == paper_contact.smoothing);
+  CHECK(contact.dissipation_velocity == paper_contact.dissipation_velocity);
+  CHECK(contact.stiction_velocity == paper_contact.stiction_velocity);
+  CHECK(tuned.reference.hlip.hip_bias == paper.reference.hlip.hip_bias);
+  CHECK(tuned.simulator.friction_coefficient == paper.simulator.friction_coefficient);
 }
 
 TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][errors]") {
