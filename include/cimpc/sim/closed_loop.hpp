@@ -482,7 +482,9 @@ class RunMetrics {
 namespace internal {
 
 /// The controller's copy of the state: the simulator's, with Gaussian estimation noise on all
-/// but the quaternion when the scenario asks (§13.6). Does not allocate.
+/// but the quaternion when the scenario asks (§13.6). The whole controller reads it (clock,
+/// reference and the MPC's initial state): the harsher of §13.6's choices, the paper's code gave
+/// the MPC the clean state. Does not allocate.
 class StateMeasurement {
  public:
   StateMeasurement(double noise_std, unsigned seed) : noise_std_(noise_std), rng_(seed) {}
