@@ -23,9 +23,11 @@ option(CIMPC_BUILD_EXAMPLES "Build the examples" ${cimpc_is_top_level})
 cmake_dependent_option(CIMPC_TEST_PACKAGING
   "Add the CTest test that installs cimpc and builds tests/packaging against it"
   ${cimpc_is_top_level} "CIMPC_BUILD_TESTS" OFF)
-option(CIMPC_WITH_IO "Provide cimpc::io (needs tinyxml2 and yaml-cpp)" ON)
+option(CIMPC_WITH_IO "Provide cimpc::io (needs tinyxml2, yaml-cpp and nlohmann_json)" ON)
 option(CIMPC_WITH_SUITESPARSE "Provide cimpc::suitesparse (needs CHOLMOD)" ON)
 option(CIMPC_WITH_MUJOCO "Use MuJoCo in tests and benchmarks when it is found" ON)
+option(CIMPC_REQUIRE_MUJOCO
+  "Fail the configure when MuJoCo is not found, instead of skipping its tests (CI sets ON)" OFF)
 option(CIMPC_WERROR "Turn warnings into errors on our own targets (CI sets ON)" OFF)
 option(CIMPC_SANITIZE "Build our own targets with AddressSanitizer and UBSan" OFF)
 option(CIMPC_NATIVE "Compile our own targets with -march=native" OFF)
@@ -67,6 +69,7 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 if(CIMPC_WITH_IO)
   find_package(tinyxml2 CONFIG REQUIRED)
   find_package(yaml-cpp CONFIG REQUIRED)
+  find_package(nlohmann_json 3.10 CONFIG REQUIRED)
   # yaml-cpp 0.7 (Debian 12) exports `yaml-cpp`; 0.8 adds the namespaced name.
   if(TARGET yaml-cpp::yaml-cpp)
     set(cimpc_yaml_target yaml-cpp::yaml-cpp)
@@ -93,7 +96,8 @@ if(CIMPC_WITH_IO)
   add_library(cimpc_io INTERFACE)
   add_library(cimpc::io ALIAS cimpc_io)
   set_target_properties(cimpc_io PROPERTIES EXPORT_NAME io)
-  target_link_libraries(cimpc_io INTERFACE cimpc tinyxml2::tinyxml2 ${cimpc_yaml_target})
+  target_link_libraries(cimpc_io INTERFACE cimpc tinyxml2::tinyxml2 ${cimpc_yaml_target}
+                        nlohmann_json::nlohmann_json)
 endif()
 
 if(CIMPC_WITH_SUITESPARSE)
@@ -130,7 +134,13 @@ function(cimpc_set_warnings target)
 endfunction()
 
 if(CIMPC_BUILD_TESTS OR CIMPC_BUILD_BENCHMARKS OR CIMPC_BUILD_EXAMPLES)
-  if(CIMPC_WITH_MUJOCO)
+  if(CIMPC_REQUIRE_MUJOCO)
+    if(NOT CIMPC_WITH_MUJOCO)
+      message(FATAL_ERROR "CIMPC_REQUIRE_MUJOCO=ON contradicts CIMPC_WITH_MUJOCO=OFF")
+    endif()
+    find_package(MuJoCo REQUIRED)
+  elseif(CIMPC_WITH_MUJOCO)
+    # Without MuJoCo the tests of tests/mujoco show as skipped (mujoco_optional).
     find_package(MuJoCo)
   endif()
   # Links MuJoCo into an own target and tells the code, when MuJoCo was found.
@@ -150,7 +160,6 @@ if(CIMPC_BUILD_TESTS OR CIMPC_BUILD_BENCHMARKS OR CIMPC_BUILD_EXAMPLES)
       target_link_libraries(${target} PRIVATE cimpc::suitesparse)
     endif()
   endfunction()
-  cmake_path(SET cimpc_shared_models_dir NORMALIZE "${PROJECT_SOURCE_DIR}/../shared/models")
 endif()
 
 if(CIMPC_BUILD_TESTS)

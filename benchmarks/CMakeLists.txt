@@ -25,8 +25,6 @@ foreach(source IN LISTS cimpc_bench_sources)
   # benchmarks/ for fixture.hpp, tests/ for test_utils/ shared with the tests.
   target_include_directories(${target} PRIVATE
     "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/tests")
-  target_compile_definitions(${target} PRIVATE
-    CIMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CIMPC_SHARED_MODELS_DIR="${cimpc_shared_models_dir}")
+  target_compile_definitions(${target} PRIVATE CIMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   cimpc_set_warnings(${target})
 endforeach()

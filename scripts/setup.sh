@@ -5,18 +5,19 @@ set -euo pipefail
 
 required=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libtinyxml2-dev libyaml-cpp-dev libsuitesparse-dev libmujoco-dev
-  catch2 libbenchmark-dev libcli11-dev
+  libeigen3-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libsuitesparse-dev
+  libmujoco-dev catch2 libbenchmark-dev libcli11-dev
 )
-# Optional: command -> package. Used by the HTML replay (node, npm: its three.js bundle) and its
-# test (chromium); a failure only warns.
-optional_commands=(chromium node npm)
-optional_packages=(chromium nodejs npm)
+# Optional: a check -> package. Used by the run report (node, npm: its page bundle), its browser
+# test (chromium) and the static figures (Debian's python3 with matplotlib); a failure only warns.
+optional_checks=("command -v chromium" "command -v node" "command -v npm"
+                 "/usr/bin/python3 -c 'import matplotlib'")
+optional_packages=(chromium nodejs npm python3-matplotlib)
 # An optional install is attempted once per machine, not on every run.
 optional_stamp="/var/tmp/cimpc-setup-optional-tried"
-# The three.js bundle of replay.html (npm ci of tools/replay, skipped when up to date; warns and
+# The page bundle of report.html (npm ci of tools/report, skipped when up to date; warns and
 # goes on without node/npm or the npm registry).
-replay_bundle() { bash "$(dirname "${BASH_SOURCE[0]}")/../tools/replay/build.sh"; }
+report_bundle() { bash "$(dirname "${BASH_SOURCE[0]}")/../tools/report/build.sh"; }
 
 if [[ "$(id -u)" -eq 0 ]]; then
   sudo_cmd=()
@@ -39,8 +40,8 @@ for pkg in "${required[@]}"; do
 done
 
 missing_optional=()
-for i in "${!optional_commands[@]}"; do
-  if ! command -v "${optional_commands[$i]}" >/dev/null 2>&1; then
+for i in "${!optional_checks[@]}"; do
+  if ! eval "${optional_checks[$i]}" >/dev/null 2>&1; then
     missing_optional+=("${optional_packages[$i]}")
   fi
 done
@@ -50,7 +51,7 @@ fi
 
 if [[ ${#missing[@]} -eq 0 && ${#missing_optional[@]} -eq 0 ]]; then
   echo "setup.sh: all required packages are installed"
-  replay_bundle
+  report_bundle
   exit 0
 fi
 
@@ -73,5 +74,5 @@ done
 if [[ ${#missing_optional[@]} -gt 0 ]]; then
   "${sudo_cmd[@]}" touch "$optional_stamp" 2>/dev/null || true
 fi
-replay_bundle
+report_bundle
 echo "setup.sh: done"

@@ -4,8 +4,10 @@
 #   bash scripts/test.sh                    # build/ : RelWithDebInfo (-O2, asserts on)
 #   CIMPC_SANITIZE=1 bash scripts/test.sh   # build-asan/ : Debug -O1, ASan + UBSan, no packaging
 #
-# Environment: CIMPC_WERROR=ON turns warnings into errors (CI), CIMPC_JOBS (default 2) sets
-# the build and test parallelism, CIMPC_BUILD_DIR overrides the build folder.
+# Environment: CIMPC_WERROR=ON turns warnings into errors (CI), CIMPC_REQUIRE_OPTIONAL=1 makes
+# every optional part required (MuJoCo at configure time; Chromium, node, matplotlib in the
+# tests: a missing one fails instead of showing as a skip; CI sets it), CIMPC_JOBS (default 2)
+# sets the build and test parallelism, CIMPC_BUILD_DIR overrides the build folder.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,6 +18,8 @@ werror="${CIMPC_WERROR:-OFF}"
 case "${werror,,}" in 1|on|yes|true) werror=ON ;; *) werror=OFF ;; esac
 sanitize="${CIMPC_SANITIZE:-0}"
 case "${sanitize,,}" in 1|on|yes|true) sanitize=1 ;; *) sanitize=0 ;; esac
+require_mujoco=OFF
+[[ "${CIMPC_REQUIRE_OPTIONAL:-0}" == 1 ]] && require_mujoco=ON
 
 bash scripts/setup.sh
 
@@ -50,7 +54,7 @@ fi
 start=$SECONDS
 echo "test.sh: configure $build_dir (CIMPC_WERROR=$werror, sanitize=$sanitize)"
 cmake -S . -B "$build_dir" -DCIMPC_WERROR="$werror" -DCIMPC_BUILD_TESTS=ON \
-  "${config_args[@]}"
+  -DCIMPC_REQUIRE_MUJOCO="$require_mujoco" "${config_args[@]}"
 
 echo "test.sh: build $build_dir with $jobs jobs"
 cmake --build "$build_dir" -j "$jobs"

@@ -1,6 +1,26 @@
 # Every folder tests/<module>/ holding *_test.cpp files becomes one executable
 # cimpc_test_<module> and one CTest test <module>. New folders and files are picked up on the
 # next build (CONFIGURE_DEPENDS), with no edit here.
+#
+# Optional parts (MuJoCo, a browser, ...): a test case that needs one is tagged [optional] and
+# starts with CIMPC_REQUIRE_OPTIONAL (tests/test_utils/optional.hpp). A module with such cases
+# gets two CTest tests:
+#   <module>           the cases without the tag (Catch2 spec ~[optional]);
+#   <module>_optional  the tagged cases ([optional]), reported by CTest as "Skipped" when a part
+#                      is missing.
+# CTest semantics (cmCTestRunTest::EndTest): a matching SKIP_REGULAR_EXPRESSION wins over a
+# non-zero exit code and over FAIL_REGULAR_EXPRESSION (only a crash or a timeout still fails). A
+# plain "CIMPC-TEST-SKIPPED" would therefore turn a failure of any other case in the same run
+# into a skip. The skip expression below also needs the closing summary of Catch2's console
+# reporter (the default) for a run without a failed test case ("All tests passed", or "test
+# cases: N | N passed" when nothing asserted), so a failure elsewhere in <module>_optional stays
+# a failure. Within one case, the macro comes first,
+# before any check (one or more in a row), so a skipped case has checked nothing a skip could
+# hide. CIMPC_REQUIRE_OPTIONAL=1 in the environment (CI) turns every skip into a failure.
+# Every plain <module> test fails when the marker appears: an untagged case cannot skip.
+# Catch2 2.13 exits 0 when a test spec matches no test case ("No test cases matched"); with
+# -w NoTests it exits 2. Both filtered runs pass -w NoTests, so an empty selection fails, and a
+# module whose cases are all optional gets no plain <module> test.
 
 find_package(Catch2 2 REQUIRED)
 
@@ -39,7 +59,6 @@ foreach(module IN LISTS cimpc_test_modules)
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${target} PRIVATE
     CIMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CIMPC_SHARED_MODELS_DIR="${cimpc_shared_models_dir}"
     # Tests guard hot paths with Eigen::internal::set_is_malloc_allowed(false).
     EIGEN_RUNTIME_NO_MALLOC)
   cimpc_set_warnings(${target})
@@ -50,8 +69,40 @@ foreach(module IN LISTS cimpc_test_modules)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
 
-  add_test(NAME ${module} COMMAND ${target})
-  set_tests_properties(${module} PROPERTIES TIMEOUT ${cimpc_test_timeout})
+  # Test cases (lines opening a Catch2 test macro) and tag strings holding [optional] (a string
+  # literal opening with the tag or with tags before it, on the macro's line or the next).
+  set(case_count 0)
+  set(optional_count 0)
+  foreach(source IN LISTS module_sources)
+    file(STRINGS "${source}" lines REGEX "^[ \t]*[A-Z_]*(TEST_CASE|SCENARIO)[A-Z_]*[ \t]*\\(")
+    list(LENGTH lines n)
+    math(EXPR case_count "${case_count} + ${n}")
+    file(STRINGS "${source}" lines REGEX "\"(\\[[^\"]*)?\\[optional\\]")
+    list(LENGTH lines n)
+    math(EXPR optional_count "${optional_count} + ${n}")
+  endforeach()
+
+  set(skip_marker "CIMPC-TEST-SKIPPED")
+  if(optional_count EQUAL 0)
+    add_test(NAME ${module} COMMAND ${target})
+    set(module_tests ${module})
+  else()
+    set(module_tests "")
+    if(case_count GREATER optional_count)
+      add_test(NAME ${module} COMMAND ${target} "~[optional]" -w NoTests)
+      list(APPEND module_tests ${module})
+    endif()
+    add_test(NAME ${module}_optional COMMAND ${target} "[optional]" -w NoTests)
+    set_tests_properties(${module}_optional PROPERTIES
+      TIMEOUT ${cimpc_test_timeout}
+      SKIP_REGULAR_EXPRESSION
+        "${skip_marker}: .*(All tests passed|test cases: [0-9]+ \\| [0-9]+ passed\n)")
+  endif()
+  if(module_tests)
+    set_tests_properties(${module_tests} PROPERTIES
+      TIMEOUT ${cimpc_test_timeout}
+      FAIL_REGULAR_EXPRESSION "${skip_marker}")
+  endif()
 endforeach()
 
 list(LENGTH cimpc_test_modules cimpc_test_module_count)
@@ -83,3 +134,8 @@ if(CIMPC_TEST_PACKAGING)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_packaging_test.cmake")
   set_tests_properties(packaging PROPERTIES TIMEOUT ${cimpc_test_timeout})
 endif()
+
+# The static figures' script (tools/plots/plot_run.py) and its unittest; exit 77 is a skip
+# (Debian's python3 with matplotlib missing).
+add_test(NAME plots COMMAND bash "${PROJECT_SOURCE_DIR}/tools/plots/run_tests.sh")
+set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${cimpc_test_timeout})

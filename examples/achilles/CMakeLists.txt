@@ -10,9 +10,9 @@ target_compile_definitions(achilles_walk PRIVATE
   CIMPC_ACHILLES_URDF="${CMAKE_CURRENT_SOURCE_DIR}/achilles.urdf"
   # holds walker.yaml, the paper's settings
   CIMPC_ACHILLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  # the three.js + OrbitControls bundle that replay.html inlines (tools/replay/build.sh, run by
+  # the page bundle (three.js, uPlot, the page) that report.html inlines (tools/report/build.sh, run by
   # scripts/setup.sh); may be missing when node/npm are not installed
-  CIMPC_REPLAY_JS="${PROJECT_SOURCE_DIR}/tools/replay/dist/cimpc-three.js")
+  CIMPC_REPORT_JS="${PROJECT_SOURCE_DIR}/tools/report/dist/cimpc-report.js")
 if(COMMAND cimpc_set_warnings)
   cimpc_set_warnings(achilles_walk)
 endif()

@@ -2,7 +2,8 @@
 <!--
   Achilles, the 24-DoF humanoid of "Reduced-Order Model Guided Contact-Implicit Model Predictive
   Control for Humanoid Locomotion" (Esteban, Kurtz, Ghansah, Ames): cimpc's own description,
-  written from the facts listed in shared/models/README.md (sections 1-3). SI units.
+  written from the facts of the published Achilles description (its kinematics, inertias and
+  limits). SI units.
 
   Layout: base_link (massless root, where the floating base goes) welded to torso; then the
   left leg, left arm, right leg and right arm, each as joint -> child link in kinematic order.

@@ -1,51 +1,58 @@
-// achilles_walk: runs one scenario of the Achilles humanoid in closed loop and writes
-// log.csv, summary.json, velocity.svg, gait.svg and replay.html into --out. All logic lives in the library
-// (cimpc/sim/closed_loop.hpp); this file parses arguments and writes the outputs.
+// achilles_walk: runs one scenario of the Achilles humanoid in closed loop and writes log.csv,
+// summary.json and report.html (3-D replay and plots) into --out. All logic lives in the
+// library (cimpc/sim/closed_loop.hpp); this file parses arguments and writes the outputs.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "cimpc/io/replay.hpp"
+#include "cimpc/io/report.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/io/walk_output.hpp"
 #include "cimpc/io/walker_yaml.hpp"
 #include "cimpc/sim/closed_loop.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Achilles humanoid walking in the built-in simulator"};
+  CLI::App app{"Achilles humanoid walking in the built-in simulator. Writes DIR/log.csv, "
+               "DIR/summary.json and DIR/report.html (3-D replay and plots, opens offline)."};
+  app.get_formatter()->column_width(34);
   std::string scenario_name = "walk", controller_name = "proposed", out_dir = "achilles_out";
   std::string urdf = CIMPC_ACHILLES_URDF;
   std::vector<std::string> configs;
-  double duration = -1;
+  std::optional<double> duration, push_time;
   unsigned seed = 0;
   bool quiet = false;
   app.add_option("--scenario", scenario_name, "stand|walk|backward|turn|push|terrain|wall|heights")
       ->capture_default_str();
-  app.add_option("--controller", controller_name, "hlip, proposed (HLIP + CI-MPC) or mpc (CI-MPC only)")
+  app.add_option("--controller", controller_name, "proposed (HLIP + CI-MPC), mpc (CI-MPC only) or hlip (HLIP only)")
       ->capture_default_str();
-  app.add_option("--duration", duration, "simulated seconds (default: the scenario's)");
-  app.add_option("--seed", seed, "seed of the scenario's random draws")->capture_default_str();
-  std::optional<double> push_time;
+  app.add_option("--duration", duration, "simulated time [s], > 0 (default: the scenario's, 16 s for walk)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "seed of the scenario's random draws (push time, terrain, noise)")
+      ->capture_default_str();
   app.add_option("--push-time", push_time,
-                 "start of the push [s] (push and wall; default: drawn from --seed)");
-  app.add_option("--out", out_dir, "output directory")->capture_default_str();
+                 "start of the push [s], >= 0 (push and wall; default: drawn from --seed)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--out", out_dir, "output directory (created if missing)")->capture_default_str();
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
   app.add_option("--config", configs,
                  "settings YAML, repeatable: each file overlays the previous ones (every key is "
                  "optional). Default: " CIMPC_ACHILLES_DIR "/walker.yaml");
-  app.add_flag("--quiet", quiet, "no progress line");
+  app.add_flag("--quiet", quiet, "no progress line on stderr");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    // a NaN passes CLI11's range checks (every comparison with it is false)
+    if (duration && !std::isfinite(*duration)) throw cimpc::ConfigError("--duration must be a finite number of seconds");
+    if (push_time && !std::isfinite(*push_time)) throw cimpc::ConfigError("--push-time must be a finite number of seconds");
     const cimpc::Model model = cimpc::io::load_urdf(urdf);
     cimpc::sim::Scenario scenario = cimpc::sim::make_scenario(scenario_name, seed);
-    if (duration > 0) scenario.duration = duration;
+    if (duration) scenario.duration = *duration;
     if (push_time) scenario.set_push_start(*push_time);
     const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
     if (configs.empty()) configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
@@ -70,31 +77,35 @@ int main(int argc, char** argv) {
     if (!quiet) std::fprintf(stderr, "\n");
     cimpc::io::write_walk_log_csv(out_dir + "/log.csv", model, run);
     cimpc::io::write_walk_summary_json(out_dir + "/summary.json", scenario_name, controller_name, run.summary);
-    cimpc::io::write_velocity_plot_svg(out_dir + "/velocity.svg", run);
-    cimpc::io::write_gait_diagram_svg(out_dir + "/gait.svg", run);
     const auto& s = run.summary;
-    // the replay inlines the three.js bundle that scripts/setup.sh builds when npm is there
-    cimpc::io::ReplayOptions replay;
-    replay.three_js_path = CIMPC_REPLAY_JS;
-    replay.title = "achilles_walk: " + scenario_name + " / " + controller_name;
-    replay.subtitle = std::string(s.fell ? "FELL" : "ok") + " after " + std::to_string(s.duration_s) + " s";
-    std::string replay_name = ",replay.html";
-    if (std::filesystem::exists(replay.three_js_path)) {
-      cimpc::io::write_replay_html(out_dir + "/replay.html", model, scenario.environment, run, replay);
+    const auto fields = cimpc::io::summary_fields(s);
+    const auto field = [&](const char* key) { return cimpc::io::format_summary_field(fields, key); };
+    const std::string outcome = std::string(s.fell ? "FELL" : "ok") + " after " +
+                                cimpc::io::internal::report::fixed(s.duration_s, 1) + " s";
+
+    // the report inlines the page bundle that scripts/setup.sh builds when node and npm are there
+    cimpc::io::ReportOptions report;
+    report.bundle_path = CIMPC_REPORT_JS;
+    report.title = "achilles_walk: " + scenario_name + " / " + controller_name;
+    report.subtitle = outcome + (s.fell ? ": " + s.failure : std::string());
+    std::string written = "log.csv, summary.json";
+    if (std::filesystem::exists(report.bundle_path)) {
+      cimpc::io::write_walk_report_html(out_dir + "/report.html", model, scenario, run, report);
+      written += ", report.html";
     } else {
-      replay_name.clear();
-      std::fprintf(stderr, "achilles_walk: no replay.html: %s is missing (bash tools/replay/build.sh; needs node and npm)\n",
-                   CIMPC_REPLAY_JS);
+      std::fprintf(stderr, "achilles_walk: WARNING: no report.html: the page bundle %s is missing "
+                           "(bash tools/report/build.sh; needs node and npm)\n", CIMPC_REPORT_JS);
     }
-    std::printf("%s/%s: %s after %.2f s, distance %.2f m, |vx error| %.3f m/s (hold), heel-first %.2f, "
-                "real-time factor %.1f\nwrote %s/{log.csv,summary.json,velocity.svg,gait.svg%s}\n",
-                scenario_name.c_str(), controller_name.c_str(), s.fell ? "FELL" : "ok", s.duration_s,
-                s.distance_m, s.mean_abs_vx_error_hold, s.heel_first_fraction, s.real_time_factor,
-                out_dir.c_str(), replay_name.c_str());
+    std::printf("%s/%s: %s, distance %s m, mean |vx error| %s m/s (hold), heel-first %s, "
+                "real-time factor %s\n",
+                scenario_name.c_str(), controller_name.c_str(), outcome.c_str(), field("distance_m").c_str(),
+                field("mean_abs_vx_error_hold").c_str(), field("heel_first_fraction").c_str(),
+                field("real_time_factor").c_str());
     if (s.fell) std::printf("reason: %s\n", s.failure.c_str());
+    std::printf("wrote %s into %s\n", written.c_str(), out_dir.c_str());
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "achilles_walk: %s\n", e.what());
+    std::fprintf(stderr, "achilles_walk: error: %s\n", e.what());
     return 1;
   }
 }

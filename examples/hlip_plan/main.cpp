@@ -91,14 +91,14 @@ int main(int argc, char** argv) {
   Options opt;
 #ifdef CIMPC_HAS_CLI11
   CLI::App app{"Plan one HLIP horizon for Achilles and write it as an SVG plot"};
-  app.add_option("--vx", opt.vx, "forward velocity command [m/s]");
-  app.add_option("--vy", opt.vy, "lateral velocity command [m/s]");
-  app.add_option("--wz", opt.wz, "yaw-rate command [rad/s] (base reference only)");
-  app.add_option("--z0", opt.z0, "COM height command [m]");
-  app.add_option("--phase", opt.phase, "phase of knot 0 in the current step [s]");
-  app.add_option("--horizon", opt.num_intervals, "number of intervals N");
-  app.add_option("--dt", opt.dt, "knot spacing [s]");
-  app.add_option("--out", opt.out, "output SVG file");
+  app.add_option("--vx", opt.vx, "forward velocity command [m/s]")->capture_default_str();
+  app.add_option("--vy", opt.vy, "lateral velocity command [m/s]")->capture_default_str();
+  app.add_option("--wz", opt.wz, "yaw-rate command [rad/s] (base reference only)")->capture_default_str();
+  app.add_option("--z0", opt.z0, "COM height command [m]")->capture_default_str();
+  app.add_option("--phase", opt.phase, "phase of knot 0 in the current step [s]")->capture_default_str();
+  app.add_option("--horizon", opt.num_intervals, "number of knot intervals N")->capture_default_str();
+  app.add_option("--dt", opt.dt, "knot spacing [s]")->capture_default_str();
+  app.add_option("--out", opt.out, "output SVG file")->capture_default_str();
   app.add_flag("--quiet", opt.quiet, "print nothing");
   CLI11_PARSE(app, argc, argv);
 #else

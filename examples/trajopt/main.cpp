@@ -10,21 +10,26 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+
+#include "cimpc/io/report.hpp"
 #include "cimpc/io/trajopt_output.hpp"
 #include "cimpc/io/trajopt_yaml.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Solve a trajectory-optimization problem described by a YAML file (docs/trajopt.md)"};
+  CLI::App app{"Solve a trajectory-optimization problem described by a YAML file (docs/trajopt.md). "
+               "Writes q.csv, v.csv, tau.csv, contact_forces.csv, stats.json and report.html "
+               "(replay of the knots and the solver's history, opens offline) into --out."};
   std::string problem_file;
   std::string out_dir;
   bool quiet = false;
   std::optional<int> max_iterations;
   app.add_option("problem", problem_file, "problem YAML file")->required();
-  app.add_option("--out,-o", out_dir, "output folder for q.csv, v.csv, tau.csv, stats.json")
-      ->required();
-  app.add_option("--max-iterations", max_iterations, "override solver.max_iterations")
+  app.add_option("--out,-o", out_dir, "output folder (created if missing)")->required();
+  app.add_option("--max-iterations", max_iterations,
+                 "Gauss-Newton iterations, >= 0 (default: the file's solver.max_iterations)")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--quiet,-q", quiet, "print nothing but errors");
+  app.add_flag("--quiet,-q", quiet, "print nothing but errors and warnings");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -35,12 +40,26 @@ int main(int argc, char** argv) {
     cimpc::io::solve_trajopt(config, solution, stats);
     cimpc::io::write_trajopt_output(out_dir, config.model, config.problem.time_step, solution,
                                     stats);
+    cimpc::io::ReportOptions report;
+    report.bundle_path = CIMPC_REPORT_JS;
+    report.title = "cimpc-trajopt: " + std::filesystem::path(problem_file).filename().string();
+    report.subtitle = std::string(cimpc::idto::to_string(stats.status)) + " after " +
+                      std::to_string(stats.num_iterations) + " iterations";
+    const bool with_report = std::filesystem::exists(report.bundle_path);
+    if (with_report) {
+      cimpc::io::write_trajopt_report_html(out_dir + "/report.html", config.model, config.environment,
+                                           config.problem.time_step, solution, stats, report);
+    } else {
+      std::cerr << "cimpc-trajopt: WARNING: no report.html: the page bundle " << CIMPC_REPORT_JS
+                << " is missing (bash tools/report/build.sh; needs node and npm)\n";
+    }
     if (!quiet) {
       std::printf("%s: %s after %d iterations, cost %.6g -> %.6g, max constraint violation "
-                  "%.3g, %.1f ms; wrote %s\n",
+                  "%.3g, %.1f ms; wrote %s%s\n",
                   problem_file.c_str(), cimpc::idto::to_string(stats.status),
                   stats.num_iterations, stats.initial_cost, stats.final_cost,
-                  stats.max_constraint_violation, stats.solve_time_ms, out_dir.c_str());
+                  stats.max_constraint_violation, stats.solve_time_ms, out_dir.c_str(),
+                  with_report ? " (open report.html in a browser)" : "");
     }
     // a failed solve still writes its best iterate, but the exit code says so
     const bool ok = stats.status == cimpc::idto::ExitStatus::kConverged ||

@@ -1,8 +1,9 @@
-// The project's own Achilles URDF, loaded with cimpc::io::load_urdf, checked against the facts of
-// shared/models/README.md (sections 1-4) and, when present, against the shared Drake URDF.
+// The project's own Achilles URDF (examples/achilles/achilles.urdf), loaded with
+// cimpc::io::load_urdf, checked by value against the facts of the published Achilles description:
+// the masses, the joint table (offsets, axes, limits), the contact spheres and the coordinate
+// layout. Only files inside the repository are read.
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -19,14 +20,13 @@ using cimpc::Transform;
 using Vec3 = Eigen::Vector3d;
 
 const std::string kOwnUrdf = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf";
-const std::string kSharedUrdf = std::string(CIMPC_SHARED_MODELS_DIR) + "/achilles_drake.urdf";
 
 const Model& achilles() {
   static const Model model = cimpc::io::load_urdf(kOwnUrdf);
   return model;
 }
 
-// README section 2, one row per joint in Drake's order
+// the published joint table, one row per joint in Drake's order
 struct JointRow {
   std::string link;    // child link; the joint is link + "_joint"
   std::string parent;  // body that carries the joint (torso is merged into base_link)
@@ -70,7 +70,7 @@ Transform pose_in_base_at_zero(const Model& model, const std::string& frame) {
 
 }  // namespace
 
-TEST_CASE("urdf: Achilles coordinates follow the README table", "[urdf][achilles]") {
+TEST_CASE("urdf: Achilles coordinates follow the published joint table", "[urdf][achilles]") {
   const Model& model = achilles();
   CHECK(model.name == "achilles");
   REQUIRE(model.nq == 25);
@@ -97,7 +97,7 @@ TEST_CASE("urdf: Achilles coordinates follow the README table", "[urdf][achilles
     CHECK(model.body_names[b] == row.link);
     CHECK(model.joint_type[b] == cimpc::JointType::kRevolute);
     CHECK(model.body_names[model.parent[b]] == row.parent);
-    // q index 7 + k, v index 6 + k (README section 4)
+    // q index 7 + k, v index 6 + k (the published coordinate layout)
     CHECK(model.idx_q[b] == 7 + k);
     CHECK(model.idx_v[b] == 6 + k);
     CHECK(model.body_of_v[6 + k] == b);
@@ -129,7 +129,7 @@ TEST_CASE("urdf: Achilles masses after merging the fixed links", "[urdf][achille
     const char* body;
     double mass;
   };
-  // links plus their merged 1 g markers (README section 1)
+  // links plus their merged 1 g markers (the published masses)
   const std::vector<MassRow> masses = {
       {"base_link", 8.3 + 0.001},  // torso + static_com
       {"hip_yaw", 0.80187},
@@ -236,7 +236,7 @@ TEST_CASE("urdf: Achilles frames for every link", "[urdf][achilles]") {
     CHECK((model.frames[f].X_BF.p - row.p).norm() < 1e-15);
   }
 
-  // geometric facts of README section 2, with every joint at zero
+  // geometric facts of the published joint table, with every joint at zero
   for (const std::string side : {"left", "right"}) {
     const double s = side == "left" ? 1.0 : -1.0;
     INFO(side);
@@ -252,61 +252,4 @@ TEST_CASE("urdf: Achilles frames for every link", "[urdf][achilles]") {
   }
   // torso origin at 1.0186 m with the feet flat: 0.967 + 0.05159
   CHECK(-pose_in_base_at_zero(model, "left_foot").p.z() + 0.05159 == Approx(1.01859));
-}
-
-TEST_CASE("urdf: Achilles matches the shared Drake URDF", "[urdf][achilles]") {
-  if (!std::ifstream(kSharedUrdf).good()) {
-    WARN("skipped: " << kSharedUrdf << " not found");
-    return;
-  }
-  const Model& own = achilles();
-  const Model shared = cimpc::io::load_urdf(kSharedUrdf);
-  constexpr double kTol = 1e-12;
-
-  REQUIRE(shared.nq == own.nq);
-  REQUIRE(shared.nv == own.nv);
-  REQUIRE(shared.nbodies == own.nbodies);
-  for (int b = 1; b < own.nbodies; ++b) {
-    INFO("body " << own.body_names[b]);
-    CHECK(shared.body_names[b] == own.body_names[b]);
-    CHECK(shared.joint_names[b] == own.joint_names[b]);
-    CHECK(shared.parent[b] == own.parent[b]);
-    CHECK(shared.joint_type[b] == own.joint_type[b]);
-    CHECK(shared.idx_q[b] == own.idx_q[b]);
-    CHECK(shared.idx_v[b] == own.idx_v[b]);
-    CHECK((shared.X_PJ[b].R - own.X_PJ[b].R).norm() < kTol);
-    CHECK((shared.X_PJ[b].p - own.X_PJ[b].p).norm() < kTol);
-    CHECK((shared.axis[b] - own.axis[b]).norm() < kTol);
-    CHECK(std::abs(shared.inertia[b].mass - own.inertia[b].mass) < kTol);
-    CHECK((shared.inertia[b].com - own.inertia[b].com).norm() < kTol);
-    CHECK((shared.inertia[b].rotational - own.inertia[b].rotational).norm() < kTol);
-  }
-  CHECK(shared.lower_position_limit == own.lower_position_limit);
-  CHECK(shared.upper_position_limit == own.upper_position_limit);
-  CHECK(shared.effort_limit == own.effort_limit);
-  CHECK(shared.velocity_limit == own.velocity_limit);
-  CHECK(shared.damping == own.damping);
-
-  // frames and spheres by name (the files list them in different orders)
-  REQUIRE(shared.frames.size() == own.frames.size());
-  for (const cimpc::Frame& f : own.frames) {
-    INFO("frame " << f.name);
-    const int g = shared.find_frame(f.name);
-    REQUIRE(g >= 0);
-    CHECK(shared.frames[g].body == f.body);
-    CHECK((shared.frames[g].X_BF.R - f.X_BF.R).norm() < kTol);
-    CHECK((shared.frames[g].X_BF.p - f.X_BF.p).norm() < kTol);
-  }
-  REQUIRE(shared.contact_spheres.size() == own.contact_spheres.size());
-  for (const cimpc::ContactSphere& s : own.contact_spheres) {
-    INFO("sphere " << s.name);
-    const cimpc::ContactSphere* match = nullptr;
-    for (const cimpc::ContactSphere& t : shared.contact_spheres)
-      if (t.name == s.name) match = &t;
-    REQUIRE(match != nullptr);
-    CHECK(match->body == s.body);
-    CHECK((match->p_BC - s.p_BC).norm() < kTol);
-    CHECK(match->radius == s.radius);
-  }
-  CHECK(shared.total_mass() == Approx(own.total_mass()).epsilon(1e-14));
 }

@@ -2,17 +2,15 @@
 // file itself; the test only wraps it with a floating root joint and compiler options. On
 // 100+ random states, through the layout converters: M, RNEA (gravity and Coriolis), bias
 // forces, ABA, the COM, the contact-sphere centres and their Jacobians.
+//
+// Every case here is [optional]: built without MuJoCo (CIMPC_HAS_MUJOCO undefined), the file
+// still compiles and each case skips through CIMPC_REQUIRE_OPTIONAL (CTest: mujoco_optional
+// "Skipped"; a failure under CIMPC_REQUIRE_OPTIONAL=1, as in CI). The Eigen-only layout tests
+// are in layout_test.cpp and always run.
 
 #include <catch2/catch.hpp>
 
-#ifndef CIMPC_HAS_MUJOCO
-
-TEST_CASE("mujoco: cimpc against MuJoCo", "[mujoco]") {
-  WARN("built without MuJoCo (CIMPC_HAS_MUJOCO undefined): MuJoCo comparison skipped");
-}
-
-#else
-
+#ifdef CIMPC_HAS_MUJOCO
 #include "mujoco/mujoco_achilles.hpp"  // first: see the note there on std::quoted
 
 #include <algorithm>
@@ -21,7 +19,24 @@ TEST_CASE("mujoco: cimpc against MuJoCo", "[mujoco]") {
 
 #include "cimpc/io/mujoco_layout.hpp"
 #include "test_utils/models.hpp"
+#endif  // CIMPC_HAS_MUJOCO
 
+#include "test_utils/optional.hpp"
+
+namespace {
+
+#ifdef CIMPC_HAS_MUJOCO
+constexpr bool kBuiltWithMujoco = true;
+#else
+constexpr bool kBuiltWithMujoco = false;
+#endif
+constexpr const char* kMujocoMissing =
+    "MuJoCo (built without it: CMake found no MuJoCo; apt-get install libmujoco-dev, then "
+    "reconfigure with CIMPC_WITH_MUJOCO=ON)";
+
+}  // namespace
+
+#ifdef CIMPC_HAS_MUJOCO
 namespace {
 
 using cimpc::Model;
@@ -44,8 +59,11 @@ MujocoModel load_mujoco_achilles(const Model& model) {
 double rel(const MatrixXd& A, const MatrixXd& B) { return cimpc::test::relative_error(A, B); }
 
 }  // namespace
+#endif  // CIMPC_HAS_MUJOCO
 
-TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[mujoco]") {
+TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[mujoco][optional]") {
+  CIMPC_REQUIRE_OPTIONAL(kBuiltWithMujoco, kMujocoMissing);
+#ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles();
   const MujocoModel mj = load_mujoco_achilles(model);
   const mjModel* m = mj.m.get();
@@ -75,9 +93,13 @@ TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[muj
   }
   CHECK(std::abs(total - model.total_mass()) < 1e-12);
   CHECK(mj.m->body_mass[0] == 0.0);  // the massless wrapper root was fused into the world
+#endif  // CIMPC_HAS_MUJOCO
 }
 
-TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states", "[mujoco]") {
+TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states",
+          "[mujoco][optional]") {
+  CIMPC_REQUIRE_OPTIONAL(kBuiltWithMujoco, kMujocoMissing);
+#ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles();
   const MujocoModel mj = load_mujoco_achilles(model);
   mjModel* m = mj.m.get();
@@ -173,9 +195,12 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
   CHECK(err_com <= kTolerance);
   CHECK(err_sphere <= kTolerance);
   CHECK(err_jac <= kTolerance);
+#endif  // CIMPC_HAS_MUJOCO
 }
 
-TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco]") {
+TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco][optional]") {
+  CIMPC_REQUIRE_OPTIONAL(kBuiltWithMujoco, kMujocoMissing);
+#ifdef CIMPC_HAS_MUJOCO
   // feeding cimpc's v to MuJoCo without the converter must give a large RNEA mismatch
   const Model& model = achilles();
   const MujocoModel mj = load_mujoco_achilles(model);
@@ -191,6 +216,5 @@ TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco
   mj_inverse(m, d);
   const VectorXd tau_raw = mj.gather_v(d->qfrc_inverse);
   CHECK(rel(cimpc::rnea(model, data, s.q, s.v, s.a), tau_raw) > 1e-3);
-}
-
 #endif  // CIMPC_HAS_MUJOCO
+}

@@ -10,6 +10,7 @@
 #ifdef CIMPC_PACKAGING_WITH_IO
 #include <tinyxml2.h>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 #endif
 #ifdef CIMPC_PACKAGING_WITH_SUITESPARSE
 #include <cholmod.h>
@@ -38,6 +39,10 @@ int main() {
   if (doc.Parse("<robot name=\"r\"/>") != tinyxml2::XML_SUCCESS ||
       std::string(doc.RootElement()->Attribute("name")) != "r") {
     std::fprintf(stderr, "tinyxml2 parse failed\n");
+    return 1;
+  }
+  if (nlohmann::json::parse(R"({"dt": 0.05})")["dt"].get<double>() != 0.05) {
+    std::fprintf(stderr, "nlohmann_json parse failed\n");
     return 1;
   }
   if (YAML::Load("dt: 0.05")["dt"].as<double>() != 0.05) {

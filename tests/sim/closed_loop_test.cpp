@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <cstdio>
 
 #include <cmath>
 #include <filesystem>
@@ -42,14 +44,20 @@ TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[c
   std::filesystem::create_directories(dir);
   io::write_walk_log_csv(dir + "/log.csv", model, run);
   io::write_walk_summary_json(dir + "/summary.json", "stand", "hlip", run.summary);
-  io::write_velocity_plot_svg(dir + "/velocity.svg", run);
-  io::write_gait_diagram_svg(dir + "/gait.svg", run);
   std::ifstream csv(dir + "/log.csv");
   std::string header;
   std::getline(csv, header);
   CHECK(header.rfind("t,q_base_qw", 0) == 0);
   CHECK(header.find("q_left_knee_pitch_joint") != std::string::npos);
   CHECK(header.find("f_left_foot_toe_z") != std::string::npos);
+  CHECK(header.find(",heading,") != std::string::npos);
+  CHECK(header.find(",fn_left_foot_toe") != std::string::npos);
+  // every row has as many cells as the header, and the file ends with a newline (not cut)
+  const auto cells = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  std::size_t rows = 0;
+  for (std::string line; std::getline(csv, line); ++rows) REQUIRE(cells(line) == cells(header));
+  CHECK(rows == run.log.size());
+  CHECK_FALSE(std::filesystem::exists(dir + "/log.csv.tmp"));
   std::stringstream json;
   json << std::ifstream(dir + "/summary.json").rdbuf();
   for (const char* key : {"\"fell\": false", "\"distance_m\"", "\"mean_abs_vx_error_hold\"",
@@ -57,9 +65,17 @@ TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[c
                           "\"solve_ms_p50\"", "\"solve_ms_p99\"", "\"solve_ms_max\"",
                           "\"real_time_factor\"", "\"hand_contact\": false"})
     CHECK(json.str().find(key) != std::string::npos);
-  std::stringstream svg;
-  svg << std::ifstream(dir + "/gait.svg").rdbuf();
-  CHECK(svg.str().find("<rect x=") != std::string::npos);  // some contact bars were drawn
+  // the file and the console agree: the values are rounded to the decimals the console prints
+  const nlohmann::json summary = nlohmann::json::parse(json.str());
+  for (const io::SummaryField& f : io::summary_fields(run.summary)) {
+    INFO(f.key);
+    REQUIRE(summary.contains(f.key));
+    const double written = summary[f.key].get<double>();
+    CHECK(std::abs(written - f.value) <= 0.5 * std::pow(10.0, -f.decimals) + 1e-12);
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.*f", f.decimals, written);
+    CHECK(io::format_summary_field(io::summary_fields(run.summary), f.key) == text);
+  }
 }
 
 TEST_CASE("closed loop: Achilles stands under the HLIP-guided CI-MPC", "[closed_loop][achilles][mpc]") {

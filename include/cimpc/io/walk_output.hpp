@@ -1,155 +1,119 @@
 #pragma once
 
-#include <algorithm>
+// The walker's tabular outputs: log.csv (every logged step) and summary.json (the run's
+// metrics). The report page is io/report.hpp; the static figures are drawn from log.csv by
+// tools/plots/plot_run.py.
+
 #include <cmath>
-#include <fstream>
-#include <iomanip>
+#include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/io/report.hpp"
 #include "cimpc/multibody/model.hpp"
 #include "cimpc/sim/closed_loop.hpp"
 
 namespace cimpc::io {
 
-namespace internal {
-inline std::ofstream open_for_writing(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw Error("cannot write '" + path + "'");
-  out << std::setprecision(9);
-  return out;
-}
-inline std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(10) << x;
-  return s.str();
-}
-}  // namespace internal
+/// One number of summary.json: its key, value, the decimals it is written with (the console
+/// line prints the same), and its unit.
+struct SummaryField {
+  const char* key;
+  double value;
+  int decimals;
+  const char* unit;
+};
 
-/// CSV log with a named header row: time, q, v, tau (applied), commands, contact force per
-/// sphere (world x, y, z) and the controller time.
+/// The numeric fields of summary.json, in order. Rounded to the stated decimals in the file, so
+/// that the file and the console agree digit for digit.
+inline std::vector<SummaryField> summary_fields(const sim::RunSummary& s) {
+  return {
+      {"duration_s", s.duration_s, 3, "s"},
+      {"distance_m", s.distance_m, 3, "m"},
+      {"mean_abs_vx_error_hold", s.mean_abs_vx_error_hold, 4, "m/s"},
+      {"rms_vx_error_hold", s.rms_vx_error_hold, 4, "m/s"},
+      {"heel_first_fraction", s.heel_first_fraction, 3, ""},
+      {"toe_first_fraction", s.toe_first_fraction, 3, ""},
+      {"forward_touchdowns", static_cast<double>(s.forward_touchdowns), 0, ""},
+      {"backward_touchdowns", static_cast<double>(s.backward_touchdowns), 0, ""},
+      {"solve_ms_p50", s.controller_ms_p50, 3, "ms"},
+      {"solve_ms_p99", s.controller_ms_p99, 3, "ms"},
+      {"solve_ms_max", s.controller_ms_max, 3, "ms"},
+      {"real_time_factor", s.real_time_factor, 2, ""},
+      {"final_heading_error_deg", s.final_heading_error_deg, 2, "deg"},
+  };
+}
+
+/// The value of a summary field as the console prints it ("%.*f" with its decimals).
+inline std::string format_summary_field(const std::vector<SummaryField>& fields, const std::string& key) {
+  for (const SummaryField& f : fields)
+    if (key == f.key) return internal::report::fixed(f.value, f.decimals);
+  throw Error("summary: no field '" + key + "'");
+}
+
+/// summary.json as a JSON object: scenario, controller, fell, failure, hand_contact and the
+/// summary_fields, each rounded to its decimals (non-finite values are null).
+inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, const std::string& controller,
+                                        const sim::RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario;
+  j["controller"] = controller;
+  j["fell"] = s.fell;
+  j["failure"] = s.failure;
+  j["hand_contact"] = s.hand_contact;
+  for (const SummaryField& f : summary_fields(s)) {
+    if (f.decimals == 0 && std::isfinite(f.value)) j[f.key] = static_cast<long long>(std::llround(f.value));
+    else if (std::isfinite(f.value)) j[f.key] = internal::report::rounded(f.value, f.decimals);
+    else j[f.key] = nullptr;
+  }
+  return j;
+}
+
+/// Writes summary.json (through a temporary file and a rename). Throws Error naming the path.
+inline void write_walk_summary_json(const std::string& path, const std::string& scenario,
+                                    const std::string& controller, const sim::RunSummary& s) {
+  internal::report::write_file_atomically(path, walk_summary_json(scenario, controller, s).dump(2) + "\n");
+}
+
+/// CSV log with a named header row: time, q, v, tau (applied), commands and the commanded
+/// heading, contact force per sphere (world x, y, z), normal force per sphere and the
+/// controller time. Written through a temporary file and a rename, so a failed write (a full
+/// disk) leaves no truncated log; throws Error naming the path.
 inline void write_walk_log_csv(const std::string& path, const Model& model, const sim::RunResult& run) {
-  std::ofstream out = internal::open_for_writing(path);
+  std::ostringstream out;
+  out.precision(9);
   out << "t";
-  static const char* base_q[7] = {"base_qw", "base_qx", "base_qy", "base_qz", "base_x", "base_y", "base_z"};
-  static const char* base_v[6] = {"base_wx", "base_wy", "base_wz", "base_vx", "base_vy", "base_vz"};
-  for (const char* n : base_q) out << ",q_" << n;
-  for (int b = 2; b < model.nbodies; ++b) out << ",q_" << model.joint_names[b];
-  for (const char* n : base_v) out << ",v_" << n;
-  for (int b = 2; b < model.nbodies; ++b) out << ",v_" << model.joint_names[b];
-  for (const char* n : base_v) out << ",tau_" << n;
-  for (int b = 2; b < model.nbodies; ++b) out << ",tau_" << model.joint_names[b];
-  out << ",cmd_vx,cmd_vy,cmd_wz,cmd_z0";
+  std::vector<std::string> q_names = coordinate_names(model, true), v_names = coordinate_names(model, false);
+  // the floating base's coordinates are base_qw..base_z and base_wx..base_vz, whatever its joint's name
+  if (model.nbodies > 1 && model.joint_type[1] == JointType::kFree) {
+    const std::size_t prefix = model.joint_names[1].size() + 1;
+    for (int i = 0; i < 7; ++i) q_names[static_cast<std::size_t>(i)] = "base_" + q_names[static_cast<std::size_t>(i)].substr(prefix);
+    for (int i = 0; i < 6; ++i) v_names[static_cast<std::size_t>(i)] = "base_" + v_names[static_cast<std::size_t>(i)].substr(prefix);
+  }
+  for (const auto& n : q_names) out << ",q_" << n;
+  for (const auto& n : v_names) out << ",v_" << n;
+  for (const auto& n : v_names) out << ",tau_" << n;
+  out << ",cmd_vx,cmd_vy,cmd_wz,cmd_z0,heading";
   for (const auto& name : run.sphere_names) out << ",f_" << name << "_x,f_" << name << "_y,f_" << name << "_z";
+  for (const auto& name : run.sphere_names) out << ",fn_" << name;
   out << ",controller_ms\n";
   for (const auto& row : run.log) {
     out << row.t;
     for (int i = 0; i < row.q.size(); ++i) out << ',' << row.q[i];
     for (int i = 0; i < row.v.size(); ++i) out << ',' << row.v[i];
     for (int i = 0; i < row.tau.size(); ++i) out << ',' << row.tau[i];
-    out << ',' << row.command.vx << ',' << row.command.vy << ',' << row.command.wz << ',' << row.command.z0;
+    out << ',' << row.command.vx << ',' << row.command.vy << ',' << row.command.wz << ',' << row.command.z0
+        << ',' << row.heading;
     for (const auto& f : row.contact_force_W) out << ',' << f.x() << ',' << f.y() << ',' << f.z();
+    for (std::size_t s = 0; s < row.contact_force_W.size(); ++s)
+      out << ',' << (s < row.contact_normal_force.size() ? row.contact_normal_force[s] : 0.0);
     out << ',' << row.controller_ms << '\n';
   }
-}
-
-/// summary.json with the run's metrics.
-inline void write_walk_summary_json(const std::string& path, const std::string& scenario,
-                                    const std::string& controller, const sim::RunSummary& s) {
-  using internal::json_number;
-  std::ofstream out = internal::open_for_writing(path);
-  auto escape = [](const std::string& text) {
-    std::string e;
-    for (char c : text) {
-      if (c == '"' || c == '\\') e += '\\';
-      if (c == '\n') { e += "\\n"; continue; }
-      e += c;
-    }
-    return e;
-  };
-  out << "{\n"
-      << "  \"scenario\": \"" << escape(scenario) << "\",\n"
-      << "  \"controller\": \"" << escape(controller) << "\",\n"
-      << "  \"fell\": " << (s.fell ? "true" : "false") << ",\n"
-      << "  \"failure\": \"" << escape(s.failure) << "\",\n"
-      << "  \"duration_s\": " << json_number(s.duration_s) << ",\n"
-      << "  \"distance_m\": " << json_number(s.distance_m) << ",\n"
-      << "  \"mean_abs_vx_error_hold\": " << json_number(s.mean_abs_vx_error_hold) << ",\n"
-      << "  \"rms_vx_error_hold\": " << json_number(s.rms_vx_error_hold) << ",\n"
-      << "  \"heel_first_fraction\": " << json_number(s.heel_first_fraction) << ",\n"
-      << "  \"toe_first_fraction\": " << json_number(s.toe_first_fraction) << ",\n"
-      << "  \"forward_touchdowns\": " << s.forward_touchdowns << ",\n"
-      << "  \"backward_touchdowns\": " << s.backward_touchdowns << ",\n"
-      << "  \"solve_ms_p50\": " << json_number(s.controller_ms_p50) << ",\n"
-      << "  \"solve_ms_p99\": " << json_number(s.controller_ms_p99) << ",\n"
-      << "  \"solve_ms_max\": " << json_number(s.controller_ms_max) << ",\n"
-      << "  \"real_time_factor\": " << json_number(s.real_time_factor) << ",\n"
-      << "  \"hand_contact\": " << (s.hand_contact ? "true" : "false") << ",\n"
-      << "  \"final_heading_error_deg\": " << json_number(s.final_heading_error_deg) << "\n"
-      << "}\n";
-}
-
-/// SVG line plot of commanded vs measured base forward velocity.
-inline void write_velocity_plot_svg(const std::string& path, const sim::RunResult& run) {
-  std::ofstream out = internal::open_for_writing(path);
-  const double W = 800, H = 300, m = 50;
-  double t_max = 1e-6, v_min = -0.1, v_max = 0.1;
-  for (const auto& r : run.log) {
-    t_max = std::max(t_max, r.t);
-    v_min = std::min({v_min, r.v[3], r.command.vx});
-    v_max = std::max({v_max, r.v[3], r.command.vx});
-  }
-  auto X = [&](double t) { return m + (W - 2 * m) * t / t_max; };
-  auto Y = [&](double v) { return H - m - (H - 2 * m) * (v - v_min) / (v_max - v_min); };
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << m << "\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">base v_x [m/s]: "
-         "commanded (black), measured (blue); t up to " << t_max << " s</text>\n"
-      << "<line x1=\"" << m << "\" y1=\"" << Y(0) << "\" x2=\"" << W - m << "\" y2=\"" << Y(0)
-      << "\" stroke=\"#999\"/>\n";
-  auto polyline = [&](auto value, const char* color) {
-    out << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\" points=\"";
-    for (const auto& r : run.log) out << X(r.t) << ',' << Y(value(r)) << ' ';
-    out << "\"/>\n";
-  };
-  polyline([](const sim::LogRow& r) { return r.command.vx; }, "black");
-  polyline([](const sim::LogRow& r) { return r.v[3]; }, "#1f77b4");
-  out << "<text x=\"5\" y=\"" << Y(v_max) + 4 << "\" font-size=\"11\">" << std::setprecision(2) << v_max << "</text>\n"
-      << "<text x=\"5\" y=\"" << Y(v_min) + 4 << "\" font-size=\"11\">" << v_min << "</text>\n</svg>\n";
-}
-
-/// SVG gait diagram: one row per contact sphere, a bar where it touches.
-inline void write_gait_diagram_svg(const std::string& path, const sim::RunResult& run) {
-  std::ofstream out = internal::open_for_writing(path);
-  const double W = 800, row_h = 24, m = 120;
-  const int ns = static_cast<int>(run.sphere_names.size());
-  const double H = 40 + row_h * ns;
-  double t_max = 1e-6;
-  for (const auto& r : run.log) t_max = std::max(t_max, r.t);
-  auto X = [&](double t) { return m + (W - m - 20) * t / t_max; };
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"10\" y=\"18\" font-family=\"sans-serif\" font-size=\"14\">contact schedule (t up to "
-      << t_max << " s)</text>\n";
-  for (int s = 0; s < ns; ++s) {
-    const double y = 30 + row_h * s;
-    out << "<text x=\"10\" y=\"" << y + 15 << "\" font-family=\"sans-serif\" font-size=\"12\">"
-        << run.sphere_names[s] << "</text>\n";
-    double start = -1;
-    for (std::size_t k = 0; k <= run.log.size(); ++k) {
-      const bool on = k < run.log.size() && run.log[k].contact_force_W[s].norm() > 1e-6;
-      const double t = k < run.log.size() ? run.log[k].t : t_max;
-      if (on && start < 0) start = t;
-      if (!on && start >= 0) {
-        out << "<rect x=\"" << X(start) << "\" y=\"" << y << "\" width=\"" << std::max(0.5, X(t) - X(start))
-            << "\" height=\"" << row_h - 6 << "\" fill=\"" << (s % 2 ? "#d62728" : "#1f77b4") << "\"/>\n";
-        start = -1;
-      }
-    }
-  }
-  out << "</svg>\n";
+  internal::report::write_file_atomically(path, out.str());
 }
 
 }  // namespace cimpc::io

@@ -142,8 +142,18 @@ struct LogRow {
   double t = 0;
   Eigen::VectorXd q, v, tau;
   hlip::HlipCommand command;
+  double heading = 0;                             ///< integral of the commanded yaw rate [rad]
   std::vector<Eigen::Vector3d> contact_force_W;  ///< per model contact sphere
+  std::vector<double> contact_normal_force;      ///< per sphere, along the contact normal [N]
   double controller_ms = 0;                       ///< time of the last replan
+};
+
+/// One replan of the controller: when, how long (reference + solve) and how many
+/// Gauss-Newton iterations (0 for the HLIP-only controller, which solves nothing).
+struct ReplanRecord {
+  double t = 0;
+  double ms = 0;
+  int iterations = 0;
 };
 
 /// What summary.json reports.
@@ -165,6 +175,7 @@ struct RunSummary {
 
 struct RunResult {
   std::vector<LogRow> log;
+  std::vector<ReplanRecord> replans;
   RunSummary summary;
   std::vector<std::string> sphere_names;
 };
@@ -250,6 +261,9 @@ class WalkingController {
   virtual bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                       const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
                       Eigen::Ref<Eigen::VectorXd> tau) = 0;
+
+  /// Gauss-Newton iterations of the last replan (0 when the controller solves nothing).
+  virtual int last_iterations() const { return 0; }
 };
 
 /// HLIP-only baseline (§12): the reference at every step (WalkerParameters::reference, 3 knots
@@ -329,6 +343,8 @@ class MpcController final : public WalkingController {
     tau.tail(model.nv - 6) += plan_tau_.tail(model.nv - 6);
     return replan;
   }
+
+  int last_iterations() const override { return stats_.num_iterations; }
 
  private:
   /// The first solve builds the optimizer and starts from the reference; later ones start from
@@ -505,15 +521,21 @@ class StateMeasurement {
 };
 
 /// A log row of the simulator's state after a step.
-inline LogRow log_row(const Simulator& simulator, const hlip::HlipCommand& command, double controller_ms) {
+inline LogRow log_row(const Simulator& simulator, const hlip::HlipCommand& command, double heading,
+                      double controller_ms) {
   LogRow row;
   row.t = simulator.time();
   row.q = simulator.q();
   row.v = simulator.v();
   row.tau = simulator.applied_force();
   row.command = command;
+  row.heading = heading;
   row.contact_force_W.reserve(simulator.contacts().size());
-  for (const auto& c : simulator.contacts()) row.contact_force_W.push_back(c.force_W);
+  row.contact_normal_force.reserve(simulator.contacts().size());
+  for (const auto& c : simulator.contacts()) {
+    row.contact_force_W.push_back(c.force_W);
+    row.contact_normal_force.push_back(c.normal_force);
+  }
   row.controller_ms = controller_ms;
   return row;
 }
@@ -542,6 +564,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
                      static_cast<std::size_t>(steps));
   const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
   result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
+  result.replans.reserve(static_cast<std::size_t>(steps));
   internal::StateMeasurement measurement(scenario.state_noise_std, scenario.seed);
   const Eigen::VectorXd q_start = simulator.q();
   const auto wall_start = std::chrono::steady_clock::now();
@@ -563,9 +586,12 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       target.v_ref.setZero();
       scenario.push_force_at(t, tau_applied);
       // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report
-      if (ctrl->update(t, q_meas, v_meas, command, heading, target, tau_applied))
-        metrics.add_controller_time(
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count());
+      if (ctrl->update(t, q_meas, v_meas, command, heading, target, tau_applied)) {
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
+        metrics.add_controller_time(ms);
+        result.replans.push_back(ReplanRecord{t, ms, ctrl->last_iterations()});
+      }
       simulator.step(tau_applied, &target);
     } catch (const std::exception& e) {
       result.summary.fell = true;
@@ -579,7 +605,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
     }
     metrics.add_step(t, command, heading, simulator.v(), simulator.contacts());
     if (t + 1e-12 >= next_log) {
-      result.log.push_back(internal::log_row(simulator, command, metrics.last_controller_ms()));
+      result.log.push_back(internal::log_row(simulator, command, heading, metrics.last_controller_ms()));
       next_log += params.log_period;
       if (progress) progress(simulator.time());
     }

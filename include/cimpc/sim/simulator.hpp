@@ -52,6 +52,7 @@ struct SphereContact {
   bool active = false;
   double phi = std::numeric_limits<double>::infinity();  ///< signed distance [m]
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero();      ///< average force on the robot [N]
+  double normal_force = 0;  ///< its component along the contact normal [N], >= 0
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();      ///< contact point
 };
 
@@ -294,8 +295,10 @@ class Simulator {
     }
     v_ = v_free_;
     v_.noalias() += MinvJT_.leftCols(3 * na) * lambda_.head(3 * na);
-    for (int i = 0; i < na; ++i)
+    for (int i = 0; i < na; ++i) {
       contacts_[active[i]].force_W = frames_[i] * lambda_.segment<3>(3 * i) / dt;
+      contacts_[active[i]].normal_force = lambda_[3 * i] / dt;
+    }
   }
 
   Model model_;

@@ -1,0 +1,649 @@
+#pragma once
+
+// report.html: one standalone page per run that opens from file:// with no server and no
+// network: a 3-D replay beside time-synchronized plots (uPlot), for a closed-loop walker run
+// (write_walk_report_html) or a solved trajectory (write_trajopt_report_html).
+//
+// The page holds two things inline:
+//   1. the data, as JSON (<script type="application/json" id="cimpc-report-data">): the
+//      replay (world positions of every body origin and contact-sphere centre per frame, the
+//      base orientation, which spheres touch, the environment; computed here by forward
+//      kinematics, so the page does no kinematics) and the plot specifications (series,
+//      labels with units, bands);
+//   2. one classic script, tools/report/dist/cimpc-report.js: three.js, uPlot and the page's
+//      code (tools/report/src/), bundled by tools/report/build.sh from the npm packages pinned
+//      in tools/report/package-lock.json. The programs get its path as the compile definition
+//      CIMPC_REPORT_JS.
+//
+// Data layout (version 2): {"version", "kind": "walk"|"trajopt", "title", "subtitle", "failed",
+// "summary": [[label, value], ...], "replay": {...}, "plots": [...]}.
+// replay: {"link_radius", "bodies": [{name, parent}], "spheres": [{name, body, radius}],
+// "points": names, "links": index pairs, "torso": {centre, half}, "env": {half_spaces, boxes,
+// spheres}, "frames": [{"t", "q": base quaternion [x, y, z, w] (three.js order), "p": [x, y, z]
+// of every point, "c": indices of the spheres in contact}]}; points are the origins of bodies
+// 1..nbodies-1 followed by the contact-sphere centres; links join parent and child origins and
+// a body origin to each of its spheres.
+// plots[i]: {"id", "title", "x_label", "y_label", "time_axis" (x is the replay's time: the
+// page draws its cursor there and seeks on a click), "log_y", "rows" (a contact schedule: one
+// row per name), "y_range", "xs", "series": [{"label", "values" (null: no value), "color",
+// "dash", "width", "points_only"}], "bands": [{"t0", "t1", "label"}]}.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "cimpc/algorithm/kinematics.hpp"
+#include "cimpc/contact/environment.hpp"
+#include "cimpc/core/exceptions.hpp"
+#include "cimpc/idto/trajectory_optimizer.hpp"
+#include "cimpc/io/trajopt_output.hpp"
+#include "cimpc/multibody/data.hpp"
+#include "cimpc/multibody/model.hpp"
+#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/sim/scenario.hpp"
+
+namespace cimpc::io {
+
+struct ReportOptions {
+  /// The page bundle (tools/report/dist/cimpc-report.js). Read only when bundle_source is empty.
+  std::string bundle_path;
+  /// The bundle's text itself, used instead of bundle_path when non-empty.
+  std::string bundle_source;
+  std::string title = "cimpc report";    ///< page title and heading
+  std::string subtitle;                  ///< the outcome line under the title
+  double fps = 50.0;                     ///< replay frames per second of simulated time (walk)
+  double contact_force_threshold = 1.0;  ///< [N] a sphere is in contact above this force
+  int decimals = 4;                      ///< of positions [m], quaternions and plotted values
+};
+
+namespace internal::report {
+
+/// x rounded to `decimals` places; the JSON writer prints the shortest text that reads back to
+/// the rounded double, so 0.1235 stays "0.1235". NaN stays NaN (written as null).
+inline double rounded(double x, int decimals) {
+  if (!std::isfinite(x)) return std::numeric_limits<double>::quiet_NaN();
+  const double scale = std::pow(10.0, decimals);
+  const double r = std::round(x * scale) / scale;
+  return r == 0.0 ? 0.0 : r;  // no "-0"
+}
+
+inline nlohmann::json vec3(const Eigen::Vector3d& v, int decimals) {
+  return nlohmann::json::array({rounded(v.x(), decimals), rounded(v.y(), decimals), rounded(v.z(), decimals)});
+}
+
+/// [x, y, z, w], the order of THREE.Quaternion.
+inline nlohmann::json quaternion(const Eigen::Matrix3d& R, int decimals) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) out.push_back(rounded(q.coeffs()[i], decimals));
+  return out;
+}
+
+/// The values of a series; a non-finite value is null (a gap in the plot).
+inline nlohmann::json values(const std::vector<double>& xs, int decimals) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const double x : xs) {
+    if (std::isfinite(x)) out.push_back(rounded(x, decimals));
+    else out.push_back(nullptr);
+  }
+  return out;
+}
+
+inline nlohmann::json series(const std::string& label, const std::vector<double>& ys, int decimals,
+                             const std::string& color = "") {
+  nlohmann::json s = {{"label", label}, {"values", values(ys, decimals)}};
+  if (!color.empty()) s["color"] = color;
+  return s;
+}
+
+inline nlohmann::json plot(const std::string& id, const std::string& title, const std::string& x_label,
+                           const std::string& y_label, bool time_axis, const std::vector<double>& xs,
+                           int decimals) {
+  return {{"id", id},           {"title", title},         {"x_label", x_label}, {"y_label", y_label},
+          {"time_axis", time_axis}, {"xs", values(xs, decimals)}, {"series", nlohmann::json::array()}};
+}
+
+/// A sphere's colour by side: left blue, right red, others (hands) grey.
+inline std::string side_color(const std::string& name) {
+  if (name.rfind("left", 0) == 0) return "#1f77b4";
+  if (name.rfind("right", 0) == 0) return "#d62728";
+  return "#7f7f7f";
+}
+
+/// The JSON text safe inside <script>: '<' only occurs inside JSON strings, where \u003c means
+/// the same, so no "</script" or "<!--" can end or confuse the data block.
+inline std::string script_safe_json(const nlohmann::json& j) {
+  const std::string text = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  out.reserve(text.size() + 64);
+  for (const char c : text) {
+    if (c == '<') out += "\\u003c";
+    else out += c;
+  }
+  return out;
+}
+
+/// A classic script may not contain "</script" (ends the element) nor "<!--" (switches the
+/// HTML tokenizer into its escaped state). Both can only stand inside JavaScript strings,
+/// regular expressions or comments, where "<\/" and "<\!" mean the same.
+inline std::string script_safe_js(const std::string& js) {
+  std::string out;
+  out.reserve(js.size() + 64);
+  for (std::size_t i = 0; i < js.size(); ++i) {
+    out += js[i];
+    if (js[i] != '<' || i + 1 >= js.size()) continue;
+    if (js.compare(i + 1, 3, "!--") == 0) {
+      out += '\\';
+    } else if (js[i + 1] == '/' && i + 7 < js.size()) {
+      std::string tag = js.substr(i + 2, 6);
+      std::transform(tag.begin(), tag.end(), tag.begin(),
+                     [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
+      if (tag == "script") out += '\\';
+    }
+  }
+  return out;
+}
+
+inline std::string html_escape(const std::string& text) {
+  std::string e;
+  for (const char c : text) {
+    if (c == '&') e += "&amp;";
+    else if (c == '<') e += "&lt;";
+    else if (c == '>') e += "&gt;";
+    else if (c == '"') e += "&quot;";
+    else e += c;
+  }
+  return e;
+}
+
+inline std::string fixed(double x, int decimals) {
+  if (!std::isfinite(x)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
+  return buf;
+}
+
+/// Writes text to path through path.tmp and a rename, so that a failed write never leaves a
+/// truncated file behind. Throws Error naming the path.
+inline void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write '" + path + "'");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw Error("cannot write '" + path + "' (write failed: disk full or file too large?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw Error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+inline std::string read_bundle(const ReportOptions& options) {
+  if (!options.bundle_source.empty()) return options.bundle_source;
+  if (options.bundle_path.empty())
+    throw Error("report: no page bundle given (ReportOptions::bundle_path or bundle_source)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(options.bundle_path, ec))
+    throw Error("report: the page bundle '" + options.bundle_path + "' is a directory");
+  std::ifstream in(options.bundle_path, std::ios::binary);
+  if (!in) {
+    throw Error("report: cannot read the page bundle '" + options.bundle_path +
+                "' (built by tools/report/build.sh, run by scripts/setup.sh; needs node and npm)");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().empty()) throw Error("report: the page bundle '" + options.bundle_path + "' is empty");
+  return text.str();
+}
+
+}  // namespace internal::report
+
+/// The replay block of the report data (layout at the top of this file): one frame per entry
+/// of t, with the configuration q[k] and the per-sphere contact forces forces[k] (a sphere is
+/// in contact when |f| > options.contact_force_threshold). Throws Error when the sizes do not
+/// match the model or there is no frame.
+inline nlohmann::json replay_json(const Model& model, const Environment& environment,
+                                  const std::vector<double>& t, const std::vector<Eigen::VectorXd>& q,
+                                  const std::vector<std::vector<Eigen::Vector3d>>& forces,
+                                  const ReportOptions& options = {}) {
+  using internal::report::quaternion;
+  using internal::report::rounded;
+  using internal::report::vec3;
+  if (t.empty()) throw Error("report: the replay has no frames");
+  if (q.size() != t.size() || forces.size() != t.size())
+    throw Error("report: " + std::to_string(t.size()) + " frame times, " + std::to_string(q.size()) +
+                " configurations and " + std::to_string(forces.size()) + " force rows");
+  if (model.nbodies < 2) throw Error("report: the model has no bodies");
+  const int ns = static_cast<int>(model.contact_spheres.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (q[k].size() != model.nq || static_cast<int>(forces[k].size()) != ns) {
+      std::ostringstream what;
+      what << "report: frame " << k << " (t = " << t[k] << ") has " << q[k].size() << " positions and "
+           << forces[k].size() << " contact forces, the model " << model.nq << " and " << ns;
+      throw Error(what.str());
+    }
+  }
+  const int nb = model.nbodies - 1;  // bodies 1..nbodies-1 are points 0..nb-1
+  const int d = options.decimals;
+  nlohmann::json R;
+  R["link_radius"] = 0.018;
+  nlohmann::json bodies = nlohmann::json::array(), spheres = nlohmann::json::array(),
+                 points = nlohmann::json::array(), links = nlohmann::json::array();
+  for (int b = 1; b < model.nbodies; ++b) {
+    bodies.push_back({{"name", model.body_names[b]}, {"parent", model.parent[b] - 1}});
+    points.push_back(model.body_names[b]);
+  }
+  for (int s = 0; s < ns; ++s) {
+    const auto& sphere = model.contact_spheres[s];
+    spheres.push_back({{"name", sphere.name}, {"body", sphere.body - 1}, {"radius", rounded(sphere.radius, 6)}});
+    points.push_back(sphere.name);
+  }
+  // segments: parent -> child origins, body origin -> its contact spheres (none of length 0)
+  for (int b = 2; b < model.nbodies; ++b)
+    if (model.parent[b] >= 1 && model.X_PJ[b].p.norm() > 1e-6) links.push_back({model.parent[b] - 1, b - 1});
+  for (int s = 0; s < ns; ++s) {
+    const auto& sphere = model.contact_spheres[s];
+    if (sphere.body >= 1 && sphere.p_BC.norm() > 1e-6) links.push_back({sphere.body - 1, nb + s});
+  }
+  R["bodies"] = std::move(bodies);
+  R["spheres"] = std::move(spheres);
+  R["points"] = std::move(points);
+  R["links"] = std::move(links);
+  // torso: the box around the base origin and the joint origins of its children (base frame)
+  if (!model.children[1].empty()) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    for (const int c : model.children[1]) {
+      lo = lo.cwiseMin(model.X_PJ[c].p);
+      hi = hi.cwiseMax(model.X_PJ[c].p);
+    }
+    R["torso"] = {{"centre", vec3(0.5 * (lo + hi), d)}, {"half", vec3((0.5 * (hi - lo)).cwiseMax(0.05), d)}};
+  }
+  nlohmann::json half_spaces = nlohmann::json::array(), boxes = nlohmann::json::array(),
+                 env_spheres = nlohmann::json::array();
+  for (const auto& h : environment.half_spaces)
+    half_spaces.push_back({{"name", h.name}, {"n", vec3(h.n, 6)}, {"h", rounded(h.h, 6)}});
+  for (const auto& b : environment.boxes)
+    boxes.push_back({{"name", b.name}, {"p", vec3(b.p_WO, 6)}, {"q", quaternion(b.R_WO, 6)},
+                     {"half", vec3(b.half_extents, 6)}});
+  for (const auto& s : environment.spheres)
+    env_spheres.push_back({{"name", s.name}, {"p", vec3(s.p_WO, 6)}, {"r", rounded(s.radius, 6)}});
+  R["env"] = {{"half_spaces", std::move(half_spaces)}, {"boxes", std::move(boxes)}, {"spheres", std::move(env_spheres)}};
+
+  Data data(model);
+  nlohmann::json frames = nlohmann::json::array();
+  const double threshold_sq = options.contact_force_threshold * options.contact_force_threshold;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    Eigen::VectorXd qk = q[k];
+    if (model.joint_type[1] == JointType::kFree && qk.head<4>().norm() > 0) qk.head<4>().normalize();
+    forward_kinematics(model, data, qk);
+    nlohmann::json p = nlohmann::json::array();
+    for (int b = 1; b < model.nbodies; ++b)
+      for (int i = 0; i < 3; ++i) p.push_back(rounded(data.X_WB[b].p[i], d));
+    for (int s = 0; s < ns; ++s) {
+      const auto& sphere = model.contact_spheres[s];
+      const Eigen::Vector3d c = data.X_WB[sphere.body].act_point(sphere.p_BC);
+      for (int i = 0; i < 3; ++i) p.push_back(rounded(c[i], d));
+    }
+    nlohmann::json in_contact = nlohmann::json::array();
+    for (int s = 0; s < ns; ++s)
+      if (forces[k][s].squaredNorm() > threshold_sq) in_contact.push_back(s);
+    frames.push_back({{"t", rounded(t[k], 4)}, {"q", quaternion(data.X_WB[1].R, d)}, {"p", std::move(p)},
+                      {"c", std::move(in_contact)}});
+  }
+  R["frames"] = std::move(frames);
+  // the camera frames the robot of the first frame: aimed at the centre of its points, at a
+  // distance that scales with their spread (3.4 m for the 1.1 m tall Achilles)
+  {
+    Eigen::VectorXd q0 = q.front();
+    if (model.joint_type[1] == JointType::kFree && q0.head<4>().norm() > 0) q0.head<4>().normalize();
+    forward_kinematics(model, data, q0);
+    std::vector<Eigen::Vector3d> pts;
+    for (int b = 1; b < model.nbodies; ++b) pts.push_back(data.X_WB[b].p);
+    for (const auto& sphere : model.contact_spheres) pts.push_back(data.X_WB[sphere.body].act_point(sphere.p_BC));
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) centre += p;
+    centre /= static_cast<double>(pts.size());
+    double spread = 0;
+    for (const auto& p : pts) spread = std::max(spread, (p - centre).norm());
+    R["camera_aim_z"] = rounded(centre.z() - pts.front().z(), 3);
+    R["camera_distance"] = rounded(std::max(0.5, 6.2 * spread), 3);
+  }
+  return R;
+}
+
+/// The whole page around a report data object (see write_walk_report_html).
+inline std::string make_report_html(const nlohmann::json& report, const ReportOptions& options) {
+  const std::string bundle = internal::report::read_bundle(options);
+  const std::string data = internal::report::script_safe_json(report);
+  std::string html;
+  html.reserve(data.size() + bundle.size() + 1024);
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>";
+  html += internal::report::html_escape(options.title);
+  html += "</title>\n</head>\n<body data-ready=\"false\">\n"
+          "<noscript>This report needs JavaScript: it draws the replay and the plots.</noscript>\n"
+          "<script type=\"application/json\" id=\"cimpc-report-data\">\n";
+  html += data;
+  html += "\n</script>\n<script>\n";
+  html += internal::report::script_safe_js(bundle);
+  html += "\n</script>\n</body>\n</html>\n";
+  return html;
+}
+
+/// The report data of a closed-loop walker run: the replay sampled at options.fps (nearest log
+/// row per frame) and the plots: commanded vs measured base velocity (v_x, v_y in the commanded
+/// heading frame) and yaw rate, base height and the z0 command, the contact schedule with
+/// touchdowns, contact normal forces, joint torques over their limits, and replan time and
+/// iterations; the scenario's pushes are shaded. Throws Error when the log is empty or does
+/// not match the model.
+inline nlohmann::json walk_report_json(const Model& model, const sim::Scenario& scenario,
+                                       const sim::RunResult& run, const ReportOptions& options = {}) {
+  using internal::report::fixed;
+  using internal::report::plot;
+  using internal::report::series;
+  using internal::report::side_color;
+  if (run.log.empty()) throw Error("report: the run has no log rows");
+  if (!(options.fps > 0) || !std::isfinite(options.fps)) throw Error("report: fps must be > 0");
+  const int d = options.decimals;
+  const int ns = static_cast<int>(model.contact_spheres.size());
+  for (const auto& row : run.log) {
+    if (row.q.size() != model.nq || row.v.size() != model.nv || row.tau.size() != model.nv ||
+        static_cast<int>(row.contact_force_W.size()) != ns) {
+      std::ostringstream what;
+      what << "report: a log row (t = " << row.t << ") has " << row.q.size() << " positions and "
+           << row.contact_force_W.size() << " contact forces, the model " << model.nq << " and " << ns;
+      throw Error(what.str());
+    }
+  }
+
+  // replay frames: the log row nearest to each frame time (rows are sorted by time)
+  std::vector<double> frame_t;
+  std::vector<Eigen::VectorXd> frame_q;
+  std::vector<std::vector<Eigen::Vector3d>> frame_f;
+  const double t0 = run.log.front().t, t_end = run.log.back().t;
+  const int num_frames = static_cast<int>(std::floor((t_end - t0) * options.fps + 1e-6)) + 1;
+  std::size_t row = 0;
+  for (int k = 0; k < num_frames; ++k) {
+    const double t = t0 + k / options.fps;
+    while (row + 1 < run.log.size() && std::abs(run.log[row + 1].t - t) <= std::abs(run.log[row].t - t)) ++row;
+    frame_t.push_back(run.log[row].t);
+    frame_q.push_back(run.log[row].q);
+    frame_f.push_back(run.log[row].contact_force_W);
+  }
+
+  nlohmann::json report;
+  report["version"] = 2;
+  report["kind"] = "walk";
+  report["title"] = options.title;
+  report["subtitle"] = options.subtitle;
+  report["failed"] = run.summary.fell;
+  report["replay"] = replay_json(model, scenario.environment, frame_t, frame_q, frame_f, options);
+
+  const sim::RunSummary& s = run.summary;
+  report["summary"] = nlohmann::json::array({
+      {"distance", fixed(s.distance_m, 2) + " m"},
+      {"final heading error", fixed(s.final_heading_error_deg, 1) + " deg"},
+      {"mean |v_x error| (hold)", fixed(s.mean_abs_vx_error_hold, 3) + " m/s"},
+      {"RMS v_x error (hold)", fixed(s.rms_vx_error_hold, 3) + " m/s"},
+      {"heel-first touchdowns", fixed(s.heel_first_fraction, 2) + " of " + std::to_string(s.forward_touchdowns)},
+      {"toe-first touchdowns", fixed(s.toe_first_fraction, 2) + " of " + std::to_string(s.backward_touchdowns)},
+      {"replan time p50 / p99", fixed(s.controller_ms_p50, 2) + " / " + fixed(s.controller_ms_p99, 2) + " ms"},
+      {"real-time factor", fixed(s.real_time_factor, 1)},
+  });
+
+  const std::size_t n = run.log.size();
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = run.log[i].t;
+  auto column = [&](auto value) {
+    std::vector<double> c(n);
+    for (std::size_t i = 0; i < n; ++i) c[i] = value(run.log[i]);
+    return c;
+  };
+  nlohmann::json bands = nlohmann::json::array();
+  for (const sim::Push& p : scenario.pushes) {
+    std::ostringstream label;
+    label << "push (" << fixed(p.force_W.x(), 0) << ", " << fixed(p.force_W.y(), 0) << ", "
+          << fixed(p.force_W.z(), 0) << ") N";
+    bands.push_back({{"t0", p.start}, {"t1", p.start + p.duration}, {"label", label.str()}});
+  }
+  nlohmann::json plots = nlohmann::json::array();
+  auto add = [&](nlohmann::json p) {
+    p["bands"] = bands;
+    plots.push_back(std::move(p));
+  };
+
+  {  // base velocity in the commanded heading frame (what the tracking error is scored on)
+    nlohmann::json p = plot("velocity", "Base velocity (commanded heading frame)", "time [s]",
+                            "velocity [m/s]", true, t, d);
+    auto vx = column([](const sim::LogRow& r) { return std::cos(r.heading) * r.v[3] + std::sin(r.heading) * r.v[4]; });
+    auto vy = column([](const sim::LogRow& r) { return -std::sin(r.heading) * r.v[3] + std::cos(r.heading) * r.v[4]; });
+    nlohmann::json cmd_vx = series("v_x commanded", column([](const sim::LogRow& r) { return r.command.vx; }), d, "#000000");
+    cmd_vx["dash"] = {6, 4};
+    nlohmann::json cmd_vy = series("v_y commanded", column([](const sim::LogRow& r) { return r.command.vy; }), d, "#7f7f7f");
+    cmd_vy["dash"] = {6, 4};
+    p["series"] = {cmd_vx, series("v_x measured", vx, d, "#1f77b4"), cmd_vy, series("v_y measured", vy, d, "#2ca02c")};
+    add(std::move(p));
+  }
+  {
+    nlohmann::json p = plot("yaw_rate", "Yaw rate", "time [s]", "yaw rate [rad/s]", true, t, d);
+    nlohmann::json cmd = series("commanded", column([](const sim::LogRow& r) { return r.command.wz; }), d, "#000000");
+    cmd["dash"] = {6, 4};
+    p["series"] = {cmd, series("measured", column([](const sim::LogRow& r) { return r.v[2]; }), d, "#9467bd")};
+    add(std::move(p));
+  }
+  {
+    nlohmann::json p = plot("height", "Base height and the z0 command", "time [s]", "height [m]", true, t, d);
+    nlohmann::json cmd = series("z0 commanded", column([](const sim::LogRow& r) { return r.command.z0; }), d, "#000000");
+    cmd["dash"] = {6, 4};
+    p["series"] = {series("base z", column([](const sim::LogRow& r) { return r.q[6]; }), d, "#1f77b4"), cmd};
+    add(std::move(p));
+  }
+  {  // contact schedule: one row per sphere, a thick line where it touches, markers at touchdowns
+    nlohmann::json p = plot("contacts", "Contact schedule (markers: touchdowns)", "time [s]", "", true, t, d);
+    nlohmann::json rows = nlohmann::json::array();
+    std::vector<double> touchdowns(n, std::numeric_limits<double>::quiet_NaN());
+    const double threshold = options.contact_force_threshold;
+    for (int sph = 0; sph < ns; ++sph) {
+      const std::string& name = model.contact_spheres[sph].name;
+      rows.push_back(name);
+      std::vector<double> on(n, std::numeric_limits<double>::quiet_NaN());
+      bool was = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool now = run.log[i].contact_force_W[sph].norm() > threshold;
+        if (now) on[i] = sph;
+        if (now && !was && i > 0) touchdowns[i] = sph;
+        was = now;
+      }
+      nlohmann::json bar = series(name, on, d, side_color(name));
+      bar["width"] = 9;
+      p["series"].push_back(std::move(bar));
+    }
+    nlohmann::json marks = series("touchdown", touchdowns, d, "#111111");
+    marks["points_only"] = true;
+    marks["point_size"] = 6;
+    p["series"].push_back(std::move(marks));
+    p["rows"] = std::move(rows);
+    add(std::move(p));
+  }
+  {
+    nlohmann::json p = plot("normal_forces", "Contact normal forces", "time [s]", "normal force [N]", true, t, d);
+    for (int sph = 0; sph < ns; ++sph) {
+      const std::string& name = model.contact_spheres[sph].name;
+      auto fn = column([&](const sim::LogRow& r) {
+        return sph < static_cast<int>(r.contact_normal_force.size()) ? r.contact_normal_force[sph]
+                                                                     : r.contact_force_W[sph].z();
+      });
+      p["series"].push_back(series(name, fn, 2));
+    }
+    add(std::move(p));
+  }
+  {  // joint torques over their effort limits (raw torques where a joint has no finite limit)
+    const int first_joint = model.joint_type[1] == JointType::kFree ? 6 : 0;
+    bool all_limited = true;
+    for (int j = first_joint; j < model.nv; ++j)
+      if (!(model.effort_limit[j] > 0) || !std::isfinite(model.effort_limit[j])) all_limited = false;
+    nlohmann::json p = plot("torques", all_limited ? "Joint torques over their limits" : "Joint torques",
+                            "time [s]", all_limited ? "tau / tau_max" : "torque [N m]", true, t, d);
+    const std::vector<std::string> names = coordinate_names(model, false);
+    for (int j = first_joint; j < model.nv; ++j) {
+      const double scale = all_limited ? 1.0 / model.effort_limit[j] : 1.0;
+      p["series"].push_back(series(names[static_cast<std::size_t>(j)],
+                                   column([&](const sim::LogRow& r) { return scale * r.tau[j]; }), d));
+    }
+    if (all_limited) {
+      for (const double bound : {1.0, -1.0}) {
+        nlohmann::json limit = series(bound > 0 ? "limit" : "-limit", std::vector<double>(n, bound), d, "#444444");
+        limit["dash"] = {3, 3};
+        limit["width"] = 1;
+        p["series"].push_back(std::move(limit));
+      }
+    }
+    p["height"] = 280;
+    add(std::move(p));
+  }
+  if (!run.replans.empty()) {
+    std::vector<double> rt, ms, iterations;
+    for (const auto& r : run.replans) {
+      rt.push_back(r.t);
+      ms.push_back(r.ms);
+      iterations.push_back(r.iterations);
+    }
+    nlohmann::json p = plot("replans", "Replans: time and Gauss-Newton iterations", "time [s]",
+                            "replan time [ms] / iterations", true, rt, d);
+    nlohmann::json time_series = series("replan time [ms]", ms, 3, "#1f77b4");
+    nlohmann::json iteration_series = series("iterations", iterations, 0, "#ff7f0e");
+    iteration_series["step"] = true;
+    p["series"] = {time_series, iteration_series};
+    add(std::move(p));
+  }
+  report["plots"] = std::move(plots);
+  return report;
+}
+
+/// Writes report.html for a walker run (walk_report_json + make_report_html), through a
+/// temporary file and a rename. Throws Error naming the path when the bundle cannot be read
+/// or the file cannot be written.
+inline void write_walk_report_html(const std::string& path, const Model& model, const sim::Scenario& scenario,
+                                   const sim::RunResult& run, const ReportOptions& options = {}) {
+  const nlohmann::json report = walk_report_json(model, scenario, run, options);
+  internal::report::write_file_atomically(path, make_report_html(report, options));
+}
+
+/// The report data of a solved trajectory: the knots as replay frames (t_k = k dt) and the
+/// plots: cost, gradient norm, constraint violation and trust-region radius per iteration,
+/// and per knot the contact force on each sphere and the joint torques.
+inline nlohmann::json trajopt_report_json(const Model& model, const Environment& environment, double time_step,
+                                          const idto::Solution& solution, const idto::SolverStats& stats,
+                                          const ReportOptions& options = {}) {
+  using internal::report::fixed;
+  using internal::report::plot;
+  using internal::report::series;
+  if (!(time_step > 0) || !std::isfinite(time_step)) throw Error("report: time_step must be > 0");
+  if (solution.q.empty()) throw Error("report: the solution has no knots");
+  const int d = options.decimals;
+  const int ns = static_cast<int>(model.contact_spheres.size());
+  const std::size_t knots = solution.q.size();
+  std::vector<double> t(knots);
+  for (std::size_t k = 0; k < knots; ++k) t[k] = static_cast<double>(k) * time_step;
+  std::vector<std::vector<Eigen::Vector3d>> forces(knots, std::vector<Eigen::Vector3d>(ns, Eigen::Vector3d::Zero()));
+  if (!solution.contact_forces.empty()) {
+    if (solution.contact_forces.size() != knots)
+      throw Error("report: the solution has " + std::to_string(solution.contact_forces.size()) +
+                  " rows of contact forces for " + std::to_string(knots) + " knots");
+    forces = solution.contact_forces;
+  }
+
+  nlohmann::json report;
+  report["version"] = 2;
+  report["kind"] = "trajopt";
+  report["title"] = options.title;
+  report["subtitle"] = options.subtitle;
+  report["failed"] = !(stats.status == idto::ExitStatus::kConverged || stats.status == idto::ExitStatus::kMaxIterations);
+  report["replay"] = replay_json(model, environment, t, solution.q, forces, options);
+  report["summary"] = nlohmann::json::array({
+      {"status", idto::to_string(stats.status)},
+      {"iterations", std::to_string(stats.num_iterations)},
+      {"cost", fixed(stats.initial_cost, 4) + " -> " + fixed(stats.final_cost, 4)},
+      {"max constraint violation", fixed(stats.max_constraint_violation, 6)},
+      {"solve time", fixed(stats.solve_time_ms, 1) + " ms"},
+      {"knots", std::to_string(knots) + " at " + fixed(time_step, 3) + " s"},
+  });
+
+  nlohmann::json plots = nlohmann::json::array();
+  std::vector<double> it, cost, gradient, violation, radius;
+  for (const auto& s : stats.iterations) {
+    it.push_back(s.iteration);
+    cost.push_back(s.cost);
+    gradient.push_back(s.gradient_norm);
+    violation.push_back(s.constraint_violation > 0 ? s.constraint_violation : std::numeric_limits<double>::quiet_NaN());
+    radius.push_back(s.trust_region_radius > 0 ? s.trust_region_radius : std::numeric_limits<double>::quiet_NaN());
+  }
+  if (!it.empty()) {
+    nlohmann::json p = plot("cost", "Cost per iteration", "iteration", "cost", false, it, 12);
+    p["series"] = {series("cost", cost, 12, "#1f77b4")};
+    p["log_y"] = std::all_of(cost.begin(), cost.end(), [](double c) { return c > 0; });
+    plots.push_back(std::move(p));
+    nlohmann::json q = plot("convergence", "Gradient norm, constraint violation and trust region", "iteration",
+                            "value (log scale)", false, it, 12);
+    q["series"] = {series("|g|", gradient, 12, "#d62728"), series("max |tau_u|", violation, 12, "#2ca02c"),
+                   series("trust region radius", radius, 12, "#7f7f7f")};
+    q["log_y"] = true;
+    plots.push_back(std::move(q));
+  }
+  if (ns > 0) {
+    nlohmann::json p = plot("contact_forces", "Contact force magnitude per knot", "time [s]", "|f| [N]", true, t, d);
+    for (int s = 0; s < ns; ++s) {
+      std::vector<double> f(knots);
+      for (std::size_t k = 0; k < knots; ++k) f[k] = forces[k][s].norm();
+      p["series"].push_back(series(model.contact_spheres[s].name, f, 3));
+    }
+    plots.push_back(std::move(p));
+  }
+  if (!solution.tau.empty()) {
+    // tau_k acts over [t_k, t_k+1]: plotted at t_k, the last knot has none
+    nlohmann::json p = plot("tau", "Generalized forces per knot", "time [s]", "tau [N m or N]", true, t, d);
+    const std::vector<std::string> names = coordinate_names(model, false);
+    for (int j = 0; j < model.nv; ++j) {
+      std::vector<double> tau(knots, std::numeric_limits<double>::quiet_NaN());
+      for (std::size_t k = 0; k < solution.tau.size() && k < knots; ++k)
+        if (solution.tau[k].size() == model.nv) tau[k] = solution.tau[k][j];
+      nlohmann::json s = series(names[static_cast<std::size_t>(j)], tau, d);
+      s["step"] = true;
+      p["series"].push_back(std::move(s));
+    }
+    p["height"] = 260;
+    plots.push_back(std::move(p));
+  }
+  report["plots"] = std::move(plots);
+  return report;
+}
+
+/// Writes report.html for a solved trajectory (trajopt_report_json + make_report_html).
+inline void write_trajopt_report_html(const std::string& path, const Model& model, const Environment& environment,
+                                      double time_step, const idto::Solution& solution,
+                                      const idto::SolverStats& stats, const ReportOptions& options = {}) {
+  const nlohmann::json report = trajopt_report_json(model, environment, time_step, solution, stats, options);
+  internal::report::write_file_atomically(path, make_report_html(report, options));
+}
+
+}  // namespace cimpc::io
