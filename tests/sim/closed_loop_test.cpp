@@ -227,7 +227,7 @@ TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[close
   CHECK(wall.push_force_at(wall.pushes.at(0).start + 0.05, 24).segment<3>(3).isApprox(Eigen::Vector3d(0, 85, 0)));
   // the terrain bumps stay unknown to the MPC
   const sim::Scenario terrain = sim::make_scenario("terrain");
-  CHECK(terrain.environment.spheres.size() == 40);
+  CHECK(terrain.environment.spheres.size() == 50);  // the paper's terrain (tests/sim/scenario_test.cpp)
   CHECK(terrain.controller_environment.spheres.empty());
 }
 

@@ -253,14 +253,24 @@ class WalkingController {
  public:
   virtual ~WalkingController() = default;
 
-  /// @param t time of the step; q, v the measured state (with the scenario's noise, §13.6)
+  /// @param t time of the step
+  /// @param q, v the measured state the reference generator reads (with the scenario's noise)
+  /// @param q_initial, v_initial the state the MPC starts from: the same, or the clean state
+  ///        when the noise reaches the reference only (StateNoiseReach::kReferenceOnly)
   /// @param heading the integral of the commanded yaw rate
   /// @param target arrives holding the current pose; the controller sets the joints' q_ref, v_ref
   /// @param tau arrives holding the disturbances; the controller adds its joint feed-forward
   /// @return whether it replanned: the steps whose time solve_ms_* report
   virtual bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                      const Eigen::VectorXd& q_initial, const Eigen::VectorXd& v_initial,
                       const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
                       Eigen::Ref<Eigen::VectorXd> tau) = 0;
+
+  /// update() with one measured state for the reference and the MPC.
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const hlip::HlipCommand& command,
+              double heading, Simulator::PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) {
+    return update(t, q, v, q, v, command, heading, target, tau);
+  }
 
   /// Gauss-Newton iterations of the last replan (0 when the controller solves nothing).
   virtual int last_iterations() const { return 0; }
@@ -274,9 +284,11 @@ class HlipController final : public WalkingController {
   HlipController(const Model& model, const WalkerParameters& params)
       : planner_(model, params, params.reference), ref_dt_(params.reference.options.dt) {}
 
-  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-              const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
-              Eigen::Ref<Eigen::VectorXd> /*tau*/) override {
+  using WalkingController::update;
+  /// The joint PD acts on the simulator's clean state; q_initial, v_initial are not used.
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& /*q_initial*/,
+              const Eigen::VectorXd& /*v_initial*/, const hlip::HlipCommand& command, double heading,
+              Simulator::PdTarget& target, Eigen::Ref<Eigen::VectorXd> /*tau*/) override {
     const hlip::ReferenceTrajectory& ref = planner_.plan(t, q, v, command, heading).reference;
     const Eigen::VectorXd &q0 = ref.q[0], &q1 = ref.q[1];
     for (int leg_q : {7, 16}) {
@@ -326,13 +338,14 @@ class MpcController final : public WalkingController {
     return r;
   }
 
-  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-              const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
-              Eigen::Ref<Eigen::VectorXd> tau) override {
+  using WalkingController::update;
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
+              const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading,
+              Simulator::PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) override {
     const bool replan = t + 1e-9 >= next_replan_;
     if (replan) {
       const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
-      solve(q, v, ref.reference.q, ref.reference.v, t);
+      solve(q_initial, v_initial, ref.reference.q, ref.reference.v, t);
       next_replan_ += mpc_.replan_period;
     }
     const Model& model = planner_.model();
@@ -497,25 +510,31 @@ class RunMetrics {
 
 namespace internal {
 
-/// The controller's copy of the state: the simulator's, with Gaussian estimation noise on all
-/// but the quaternion when the scenario asks (§13.6). The whole controller reads it (clock,
-/// reference and the MPC's initial state): the harsher of §13.6's choices, the paper's code gave
-/// the MPC the clean state. Does not allocate.
+/// The controller's copy of the state: the simulator's, with i.i.d. Gaussian estimation noise
+/// when the scenario asks: on every entry of q (the quaternion too when
+/// Scenario::state_noise_on_quaternion; otherwise all but the quaternion) and of v, drawn in
+/// that order each tick. A noised quaternion is then normalized: the controller's kinematics
+/// reject a non-unit one, and the paper's (Drake's) kinematics normalize it implicitly, so this
+/// is the rotation those runs used. Who reads the copy is Scenario::state_noise_reach. Does not
+/// allocate.
 class StateMeasurement {
  public:
-  StateMeasurement(double noise_std, unsigned seed) : noise_std_(noise_std), rng_(seed) {}
+  StateMeasurement(double noise_std, bool on_quaternion, unsigned seed)
+      : noise_std_(noise_std), first_q_(on_quaternion ? 0 : 4), rng_(seed) {}
 
   void read(const Simulator& simulator, Eigen::VectorXd& q, Eigen::VectorXd& v) {
     q = simulator.q();
     v = simulator.v();
     if (noise_std_ > 0) {
-      for (int k = 4; k < q.size(); ++k) q[k] += noise_std_ * noise_(rng_);
+      for (int k = first_q_; k < q.size(); ++k) q[k] += noise_std_ * noise_(rng_);
       for (int k = 0; k < v.size(); ++k) v[k] += noise_std_ * noise_(rng_);
+      if (first_q_ == 0) q.head<4>().normalize();
     }
   }
 
  private:
   double noise_std_;
+  int first_q_;  ///< 0: the quaternion is noised too; 4: it is not
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
 };
@@ -552,8 +571,9 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
   CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
   CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
-  Simulator simulator(scale_link_masses(model, scenario.link_mass_scale), scenario.environment,
-                      params.simulator);
+  Simulator simulator(perturb_link_masses(scale_link_masses(model, scenario.link_mass_scale),
+                                          scenario.link_mass_factors),
+                      scenario.environment, params.simulator);
   simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
   const std::unique_ptr<WalkingController> ctrl = make_controller(controller, model, scenario, params);
   const double dt = params.simulator.time_step;
@@ -565,7 +585,9 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
   result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
   result.replans.reserve(static_cast<std::size_t>(steps));
-  internal::StateMeasurement measurement(scenario.state_noise_std, scenario.seed);
+  internal::StateMeasurement measurement(scenario.state_noise_std, scenario.state_noise_on_quaternion,
+                                         scenario.seed);
+  const bool noise_reaches_mpc = scenario.state_noise_reach == StateNoiseReach::kWholeController;
   const Eigen::VectorXd q_start = simulator.q();
   const auto wall_start = std::chrono::steady_clock::now();
   double heading = 0.0;  // integrated commanded yaw
@@ -586,7 +608,9 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       target.v_ref.setZero();
       scenario.push_force_at(t, tau_applied);
       // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report
-      if (ctrl->update(t, q_meas, v_meas, command, heading, target, tau_applied)) {
+      const Eigen::VectorXd& q_initial = noise_reaches_mpc ? q_meas : simulator.q();
+      const Eigen::VectorXd& v_initial = noise_reaches_mpc ? v_meas : simulator.v();
+      if (ctrl->update(t, q_meas, v_meas, q_initial, v_initial, command, heading, target, tau_applied)) {
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
         metrics.add_controller_time(ms);

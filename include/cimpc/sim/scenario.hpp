@@ -27,6 +27,16 @@ struct Push {
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  ///< [N]
 };
 
+/// Where the state-estimation noise of a scenario reaches.
+enum class StateNoiseReach {
+  /// the whole controller reads the noisy state: gait clock, reference and the MPC's initial
+  /// state (the harsher reading of the paper, which says the noise is on the state estimate)
+  kWholeController,
+  /// only the reference generator (gait clock, HLIP, IK, blend) reads it; the MPC starts from
+  /// the clean state, as the paper's code did
+  kReferenceOnly,
+};
+
 /// One experiment: commands, disturbances, terrain and model errors, all seeded.
 struct Scenario {
   std::string name;
@@ -38,7 +48,16 @@ struct Scenario {
   /// given here.
   Environment controller_environment = Environment::flat_ground();
   double link_mass_scale = 1.0;       ///< every body's mass and inertia times this
-  double state_noise_std = 0.0;       ///< std of the Gaussian noise on the controller's state copy
+  /// Per-body factors eps_b on the simulator's masses (entry b for body b; entry 0, the world,
+  /// unused; empty: none): m_b <- max(m_b eps_b, 1e-4 kg), see perturb_link_masses. Applied
+  /// after link_mass_scale; the controller's model stays nominal.
+  std::vector<double> link_mass_factors;
+  /// std of the i.i.d. Gaussian noise added every tick to the controller's copy of the state
+  double state_noise_std = 0.0;
+  /// the noise also on the four quaternion entries (the paper's "every entry"), which are then
+  /// renormalized (internal::StateMeasurement says why); false keeps the quaternion clean
+  bool state_noise_on_quaternion = false;
+  StateNoiseReach state_noise_reach = StateNoiseReach::kWholeController;
   unsigned seed = 0;
   /// interval in which velocity tracking is scored (the "hold" phase), [s]
   double hold_start = 0.0, hold_end = 0.0;
@@ -105,7 +124,10 @@ struct Scenario {
       if (commands[k].t < commands[k - 1].t)
         throw ConfigError("scenario '" + name + "': command keyframes must be sorted in time");
     if (!(link_mass_scale > 0)) throw ConfigError("scenario '" + name + "': link_mass_scale must be > 0");
-    if (!(state_noise_std >= 0)) throw ConfigError("scenario '" + name + "': state_noise_std must be >= 0");
+    if (!(state_noise_std >= 0 && std::isfinite(state_noise_std)))
+      throw ConfigError("scenario '" + name + "': state_noise_std must be finite and >= 0");
+    for (const double f : link_mass_factors)
+      if (!std::isfinite(f)) throw ConfigError("scenario '" + name + "': a link mass factor is not finite");
     environment.validate();
     controller_environment.validate();
   }
@@ -119,6 +141,52 @@ inline Model scale_link_masses(const Model& model, double scale) {
     out.inertia[b].rotational *= scale;
   }
   return out;
+}
+
+/// The model with independent per-body mass errors (paper §IV-C, link-mass error): for body b,
+/// m_b <- max(m_b factors[b], min_mass) and the rotational inertia scaled by the same ratio, so
+/// the COM stays where it is. factors has one entry per body (entry 0 unused); empty: unchanged.
+/// Throws ConfigError on a size mismatch.
+inline Model perturb_link_masses(const Model& model, const std::vector<double>& factors, double min_mass = 1e-4) {
+  if (factors.empty()) return model;
+  if (static_cast<int>(factors.size()) != model.nbodies)
+    throw ConfigError("link_mass_factors: " + std::to_string(factors.size()) + " factors for " +
+                      std::to_string(model.nbodies) + " bodies (entry 0 is the world)");
+  Model out = model;
+  for (int b = 1; b < out.nbodies; ++b) {
+    const double m = out.inertia[b].mass;
+    if (!(m > 0)) continue;  // massless frames stay massless
+    const double perturbed = std::max(m * factors[static_cast<std::size_t>(b)], min_mass);
+    out.inertia[b].mass = perturbed;
+    out.inertia[b].rotational *= perturbed / m;
+  }
+  return out;
+}
+
+/// Independent factors eps_b ~ N(1, sigma^2), one per body (entry 0 = 1 for the world).
+template <typename Rng>
+std::vector<double> draw_link_mass_factors(int nbodies, double sigma, Rng& rng) {
+  if (!(sigma >= 0 && std::isfinite(sigma))) throw ConfigError("draw_link_mass_factors: sigma must be >= 0");
+  std::normal_distribution<double> eps(1.0, sigma);
+  std::vector<double> factors(static_cast<std::size_t>(std::max(nbodies, 0)), 1.0);
+  for (std::size_t b = 1; b < factors.size(); ++b) factors[b] = sigma > 0 ? eps(rng) : 1.0;
+  return factors;
+}
+
+/// The paper's rough terrain (§IV-C): 50 spheres with centres x ~ U[1, 2] m, y ~ U[-0.5, 0.5] m,
+/// z = -0.1 m and radii ~ U[0.10, 0.15] m, so they stand 0-5 cm proud of the floor.
+template <typename Rng>
+void add_terrain_spheres(Environment& environment, Rng& rng, int count = 50) {
+  std::uniform_real_distribution<double> x(1.0, 2.0), y(-0.5, 0.5), radius(0.10, 0.15);
+  for (int i = 0; i < count; ++i) {
+    Sphere bump;
+    bump.p_WO.x() = x(rng);
+    bump.p_WO.y() = y(rng);
+    bump.p_WO.z() = -0.1;
+    bump.radius = radius(rng);
+    bump.name = "bump" + std::to_string(i);
+    environment.spheres.push_back(bump);
+  }
 }
 
 namespace internal {
@@ -141,7 +209,7 @@ inline CommandKeyframe keyframe(double t, double vx, double vy = 0.0, double wz 
 ///   turn     0.3 m/s while turning at 20 deg/s for 10 s
 ///   push     walking at 0.5 m/s, (50, -50, 0) N on the base for 0.2 s at 7 s + U(-0.35, 0.35) s
 ///   heights  walking at 0.3 m/s with z0 = 0.62 m, then z0 = 0.50 m
-///   terrain  the walk profile at 0.3 m/s over scattered low spheres
+///   terrain  walking at 0.3 m/s over the paper's 50 seeded spheres (0-5 cm proud, x in [1, 2] m)
 ///   wall     standing 0.45 m right of a wall, pushed toward it with 85 N for 0.1 s at
 ///            2 s + U(-0.35, 0.35) s
 inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
@@ -192,16 +260,9 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
     s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(3.0, 0.3), keyframe(14.0, 0.3)};
     s.hold_start = 3.0;
     s.hold_end = 14.0;
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> along(0.5, 4.0), across(-0.4, 0.4), radius(0.05, 0.2);
-    for (int i = 0; i < 40; ++i) {
-      Sphere bump;
-      bump.radius = radius(rng);
-      // centres below the floor so that each bump rises 1-2 cm
-      bump.p_WO = Eigen::Vector3d(along(rng), across(rng), -bump.radius + 0.01 + 0.01 * (i % 2));
-      bump.name = "bump" + std::to_string(i);
-      s.environment.spheres.push_back(bump);
-    }
+    // the paper's 50 spheres (add_terrain_spheres), drawn from the seed
+    std::mt19937 terrain_rng(seed);
+    add_terrain_spheres(s.environment, terrain_rng);
   } else if (name == "wall") {
     // §13.8: 1.0 (x) x 0.1 (y) x 0.7 (z) m box centred at (0, 0.5, 0.35), friction 0.7; in the
     // MPC's model 0.2 m thick, so its inner face is 5 cm closer (0.40 m instead of 0.45 m)
