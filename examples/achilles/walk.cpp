@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include "cimpc/io/report.hpp"
@@ -64,17 +66,19 @@ int main(int argc, char** argv) {
     }
     std::filesystem::create_directories(out_dir);
     int last_percent = -1;
+    const bool terminal = ::isatty(2) == 1;
     auto progress = [&](double t) {
       if (quiet) return;
       const int percent = static_cast<int>(100.0 * t / scenario.duration);
-      if (percent == last_percent) return;  // one update per percent
+      // one update per percent on a terminal (redrawn in place), per 10 % in a log file
+      if (percent == last_percent || (!terminal && percent % 10 != 0)) return;
       last_percent = percent;
-      std::fprintf(stderr, "\r%s/%s: t = %6.2f s of %.1f s (%3d%%)", scenario_name.c_str(),
-                   controller_name.c_str(), t, scenario.duration, percent);
+      std::fprintf(stderr, terminal ? "\r%s/%s: t = %6.2f s of %.1f s (%3d%%)" : "%s/%s: t = %6.2f s of %.1f s (%3d%%)\n",
+                   scenario_name.c_str(), controller_name.c_str(), t, scenario.duration, percent);
     };
     const cimpc::sim::RunResult run =
         cimpc::sim::run_closed_loop(model, scenario, controller, params, progress);
-    if (!quiet) std::fprintf(stderr, "\n");
+    if (!quiet && terminal) std::fprintf(stderr, "\n");
     cimpc::io::write_walk_log_csv(out_dir + "/log.csv", model, run);
     cimpc::io::write_walk_summary_json(out_dir + "/summary.json", scenario_name, controller_name, run.summary);
     const auto& s = run.summary;
