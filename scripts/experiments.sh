@@ -19,15 +19,23 @@ cmake --build "$build_dir" -j "${CIMPC_JOBS:-2}" --target cimpc-experiments
 program="$(cd "$build_dir" && pwd)/examples/experiments/cimpc-experiments"
 
 cd "$caller_dir"
-out_dir=experiments_out
+out_dir="" jobs_given=0
 args=("$@")
 for ((i = 0; i < ${#args[@]}; ++i)); do
   case "${args[$i]}" in
-    --out) out_dir="${args[$((i + 1))]:-$out_dir}" ;;
+    --out) out_dir="${args[$((i + 1))]:-}" ;;
     --out=*) out_dir="${args[$i]#--out=}" ;;
+    --jobs|--jobs=*|-j) jobs_given=1 ;;
     -h|--help) exec "$program" --help ;;
   esac
 done
-"$program" --jobs "${CIMPC_JOBS:-2}" --out "$out_dir" "$@"
+# defaults for what the arguments do not set (the program takes each option once)
+defaults=()
+[[ "$jobs_given" == 1 ]] || defaults+=(--jobs "${CIMPC_JOBS:-2}")
+if [[ -z "$out_dir" ]]; then
+  out_dir=experiments_out
+  defaults+=(--out "$out_dir")
+fi
+"$program" "${defaults[@]}" "$@"
 /usr/bin/python3 "$root/tools/plots/plot_experiments.py" "$out_dir"
 echo "tables: $out_dir/<experiment>/table.md, figures: $out_dir/<experiment>/*.png"
