@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,6 +31,14 @@ inline std::string cell_text(const ex::Proportion& p) {
   std::snprintf(buf, sizeof(buf), "%zu/%zu (%.0f %%) [%.0f, %.0f]", p.successes, p.trials, 100.0 * p.rate,
                 100.0 * p.low, 100.0 * p.high);
   return buf;
+}
+
+/// x to `digits` significant digits (p-values span many decades: 0.17, 3.2e-12).
+inline double significant(double x, int digits) {
+  if (!(x > 0) || !std::isfinite(x)) return x;
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, x);
+  return std::strtod(buf, nullptr);
 }
 
 inline Json proportion_json(const ex::Proportion& p) {
@@ -186,7 +195,7 @@ inline Aggregate aggregate(const Protocol& protocol, const std::vector<std::stri
         const ex::McNemar m = ex::mcnemar_exact(only_a, only_b);
         pairs.push_back(Json{{"row", row.name}, {"a", controllers[i]}, {"b", controllers[j]}, {"only_a", only_a},
                              {"only_b", only_b}, {"both", both}, {"neither", neither},
-                             {"p_value", round_to(m.p_value, 6)}});
+                             {"p_value", significant(m.p_value, 3)}});
       }
     }
   }
