@@ -25,4 +25,6 @@ for name in ("velocity", "gait", "torques"):
         assert (d / f"{name}.{ext}").stat().st_size > 5000, f"{name}.{ext}"
 print(f"check_run_outputs: {d}: summary.json, log.csv ({len(rows) - 1} rows) and the figures are fine")
 PY
+# the browser test needs playwright-core from this checkout's npm packages (npm ci, idempotent)
+bash "$root/tools/report/build.sh"
 node "$root/tools/report/test/report_browser_test.mjs" "$dir/report.html"

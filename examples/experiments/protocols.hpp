@@ -362,7 +362,7 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
               Row{"heights", Json{{"scenario", "heights"}, {"random", false}}},
               Row{"turn", Json{{"scenario", "turn"}, {"random", false}}},
               Row{"backward", Json{{"scenario", "backward"}, {"random", false}}}};
-    p.default_trials = 50;
+    p.default_trials = 100;
     p.quick_trials = 1;
     p.setup = [](const Row& row, int, std::mt19937_64& rng) {
       TrialSetup t;
