@@ -82,6 +82,17 @@ if(CIMPC_WITH_SUITESPARSE)
   find_package(CHOLMOD REQUIRED)
 endif()
 
+if(CIMPC_REQUIRE_MUJOCO)
+  if(NOT CIMPC_WITH_MUJOCO)
+    message(FATAL_ERROR "CIMPC_REQUIRE_MUJOCO=ON contradicts CIMPC_WITH_MUJOCO=OFF")
+  endif()
+  find_package(MuJoCo REQUIRED)
+elseif(CIMPC_WITH_MUJOCO)
+  # Without MuJoCo there is no cimpc::mujoco, --simulator mujoco says so, and the tests that
+  # need it show as skipped (*_optional).
+  find_package(MuJoCo)
+endif()
+
 # ---------------------------------------------------------------------------------------------
 # Library targets. All INTERFACE: the library is header-only.
 add_library(cimpc INTERFACE)
@@ -107,10 +118,24 @@ if(CIMPC_WITH_SUITESPARSE)
   target_link_libraries(cimpc_suitesparse INTERFACE cimpc CHOLMOD::CHOLMOD)
 endif()
 
+# MuJoCo as a second simulator (cimpc/sim/mujoco_simulator.hpp); defines CIMPC_HAS_MUJOCO.
+if(TARGET MuJoCo::MuJoCo)
+  add_library(cimpc_mujoco INTERFACE)
+  add_library(cimpc::mujoco ALIAS cimpc_mujoco)
+  set_target_properties(cimpc_mujoco PROPERTIES EXPORT_NAME mujoco)
+  target_link_libraries(cimpc_mujoco INTERFACE cimpc MuJoCo::MuJoCo)
+  target_compile_definitions(cimpc_mujoco INTERFACE CIMPC_HAS_MUJOCO=1)
+endif()
+
 # ---------------------------------------------------------------------------------------------
 # Flags for our own tests, benchmarks and examples; never put on the interface targets.
 function(cimpc_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # GCC 12 flags the free() inside Eigen's aligned_free as a use after free when enough of a
+  # test is inlined into one unit (GCC bug 104075 family): a false positive, not ours to fix
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+    target_compile_options(${target} PRIVATE -Wno-use-after-free)
+  endif()
   if(CIMPC_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
@@ -134,20 +159,10 @@ function(cimpc_set_warnings target)
 endfunction()
 
 if(CIMPC_BUILD_TESTS OR CIMPC_BUILD_BENCHMARKS OR CIMPC_BUILD_EXAMPLES)
-  if(CIMPC_REQUIRE_MUJOCO)
-    if(NOT CIMPC_WITH_MUJOCO)
-      message(FATAL_ERROR "CIMPC_REQUIRE_MUJOCO=ON contradicts CIMPC_WITH_MUJOCO=OFF")
-    endif()
-    find_package(MuJoCo REQUIRED)
-  elseif(CIMPC_WITH_MUJOCO)
-    # Without MuJoCo the tests of tests/mujoco show as skipped (mujoco_optional).
-    find_package(MuJoCo)
-  endif()
-  # Links MuJoCo into an own target and tells the code, when MuJoCo was found.
+  # Links cimpc::mujoco (MuJoCo plus CIMPC_HAS_MUJOCO) into an own target, when MuJoCo was found.
   function(cimpc_link_mujoco target)
-    if(TARGET MuJoCo::MuJoCo)
-      target_link_libraries(${target} PRIVATE MuJoCo::MuJoCo)
-      target_compile_definitions(${target} PRIVATE CIMPC_HAS_MUJOCO=1)
+    if(TARGET cimpc::mujoco)
+      target_link_libraries(${target} PRIVATE cimpc::mujoco)
     endif()
   endfunction()
   # Links every cimpc target this configuration provides.
@@ -196,6 +211,12 @@ if(CIMPC_INSTALL)
     install(EXPORT cimpcSuiteSparseTargets NAMESPACE cimpc::
             DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
     install(FILES "${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake"
+            DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+  endif()
+  if(TARGET cimpc_mujoco)
+    install(TARGETS cimpc_mujoco EXPORT cimpcMujocoTargets)
+    install(EXPORT cimpcMujocoTargets NAMESPACE cimpc:: DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
+    install(FILES "${PROJECT_SOURCE_DIR}/cmake/FindMuJoCo.cmake"
             DESTINATION "${CIMPC_INSTALL_CMAKEDIR}")
   endif()
 

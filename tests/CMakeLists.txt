@@ -120,6 +120,9 @@ if(CIMPC_TEST_PACKAGING)
   if(CIMPC_WITH_SUITESPARSE)
     list(APPEND cimpc_packaging_components suitesparse)
   endif()
+  if(TARGET cimpc_mujoco)
+    list(APPEND cimpc_packaging_components mujoco)
+  endif()
   string(REPLACE ";" "," cimpc_packaging_components "${cimpc_packaging_components}")
   add_test(NAME packaging
     COMMAND "${CMAKE_COMMAND}"

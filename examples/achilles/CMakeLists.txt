@@ -13,6 +13,10 @@ target_compile_definitions(achilles_walk PRIVATE
   # the page bundle (three.js, uPlot, the page) that report.html inlines (tools/report/build.sh, run by
   # scripts/setup.sh); may be missing when node/npm are not installed
   CIMPC_REPORT_JS="${PROJECT_SOURCE_DIR}/tools/report/dist/cimpc-report.js")
+# --simulator mujoco, when MuJoCo was found
+if(TARGET cimpc::mujoco)
+  target_link_libraries(achilles_walk PRIVATE cimpc::mujoco)
+endif()
 if(COMMAND cimpc_set_warnings)
   cimpc_set_warnings(achilles_walk)
 endif()

@@ -20,13 +20,14 @@
 #include "cimpc/sim/closed_loop.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Achilles humanoid walking in the built-in simulator. Writes DIR/log.csv, "
+  CLI::App app{"Achilles humanoid walking in closed loop (built-in simulator or MuJoCo). Writes DIR/log.csv, "
                "DIR/summary.json and DIR/report.html (3-D replay and plots, opens offline)."};
   app.get_formatter()->column_width(34);
   std::string scenario_name = "walk", controller_name = "proposed", out_dir = "achilles_out";
   std::string urdf = CIMPC_ACHILLES_URDF;
   std::vector<std::string> configs;
   std::optional<double> duration, push_time;
+  std::optional<std::string> simulator_name;
   unsigned seed = 0;
   bool quiet = false;
   app.add_option("--scenario", scenario_name, "stand|walk|backward|turn|push|terrain|wall|heights")
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_option("--push-time", push_time,
                  "start of the push [s], >= 0 (push and wall; default: drawn from --seed)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--simulator", simulator_name,
+                 std::string("builtin or mujoco (default: the settings' simulator.engine, builtin)") +
+                     (cimpc::sim::mujoco_available() ? "" : "; this build has no MuJoCo"));
   app.add_option("--out", out_dir, "output directory (created if missing)")->capture_default_str();
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
   app.add_option("--config", configs,
@@ -58,7 +62,11 @@ int main(int argc, char** argv) {
     if (push_time) scenario.set_push_start(*push_time);
     const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
     if (configs.empty()) configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
-    const cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(configs);
+    cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(configs);
+    if (simulator_name) {
+      params.simulator.engine = cimpc::sim::parse_simulator_engine(*simulator_name);
+      params.simulator.validate();
+    }
     if (!quiet) {
       std::fprintf(stderr, "settings:");
       for (const auto& c : configs) std::fprintf(stderr, " %s", c.c_str());
@@ -90,7 +98,7 @@ int main(int argc, char** argv) {
     // the report inlines the page bundle that scripts/setup.sh builds when node and npm are there
     cimpc::io::ReportOptions report;
     report.bundle_path = CIMPC_REPORT_JS;
-    report.title = "achilles_walk: " + scenario_name + " / " + controller_name;
+    report.title = "achilles_walk: " + scenario_name + " / " + controller_name + " (" + s.simulator + ")";
     report.subtitle = outcome + (s.fell ? ": " + s.failure : std::string());
     std::string written = "log.csv, summary.json";
     if (std::filesystem::exists(report.bundle_path)) {
@@ -100,9 +108,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "achilles_walk: WARNING: no report.html: the page bundle %s is missing "
                            "(bash tools/report/build.sh; needs node and npm)\n", CIMPC_REPORT_JS);
     }
-    std::printf("%s/%s: %s, distance %s m, mean |vx error| %s m/s (hold), heel-first %s, "
+    std::printf("%s/%s (%s): %s, distance %s m, mean |vx error| %s m/s (hold), heel-first %s, "
                 "real-time factor %s\n",
-                scenario_name.c_str(), controller_name.c_str(), outcome.c_str(), field("distance_m").c_str(),
+                scenario_name.c_str(), controller_name.c_str(), s.simulator.c_str(), outcome.c_str(), field("distance_m").c_str(),
                 field("mean_abs_vx_error_hold").c_str(), field("heel_first_fraction").c_str(),
                 field("real_time_factor").c_str());
     if (s.fell) std::printf("reason: %s\n", s.failure.c_str());

@@ -2,16 +2,26 @@
 # and hlip-reference.md §10-§12), written for cimpc. `achilles_walk --config FILE` reads a file
 # like this one; absent keys keep these values, unknown keys are errors. Schema: docs/walker.md.
 
-simulator:                  # the built-in simulator (its own contact model, not the MPC's)
-  time_step: 0.001          # [s] 1 kHz
-  contact_stiffness: 50000  # [N/m] per sphere
-  contact_damping: 500      # [N s/m] per sphere, implicit
+simulator:                  # the physics engine (its own contact model, not the MPC's)
+  engine: builtin           # builtin or mujoco (--simulator overrides; docs/simulator.md)
+  time_step: 0.001          # [s] 1 kHz control (and the built-in's physics step)
+  contact_stiffness: 50000  # [N/m] per sphere (built-in)
+  contact_damping: 500      # [N s/m] per sphere, implicit (built-in)
   friction_coefficient: 0.82  # Drake's combined 0.7 / 1.0
   max_penetration: 0.05     # [m] deeper stops the run
   contact_iterations: 50    # projected Gauss-Seidel sweeps
   contact_tolerance: 1.0e-10
   joint_damping: true
   torque_limits: true       # URDF efforts: 35 N m legs and shoulder pitch, 9 N m the others
+  mujoco:                   # MuJoCo only (docs/simulator.md#mujoco: how these were chosen)
+    substeps: 1             # physics steps per control step
+    contact_time_constant: 0.005  # [s] solref[0], >= 2 physics steps
+    contact_damping_ratio: 1.0    # solref[1]
+    impedance_min: 0.95     # solimp d0
+    impedance_max: 0.99     # solimp d_width
+    impedance_width: 0.001  # [m] solimp width
+    elliptic_cone: true     # Coulomb disc, as the built-in
+    joint_limits: false     # as the built-in engine and the controller
 
 pd:                         # joint PD at the simulator rate, on the MPC plan (§11.1)
   kp_leg: [800, 800, 800, 900, 150]   # hip yaw, hip roll, hip pitch, knee, ankle

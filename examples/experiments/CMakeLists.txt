@@ -12,6 +12,10 @@ target_compile_definitions(cimpc-experiments PRIVATE
   CIMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CIMPC_ACHILLES_URDF="${PROJECT_SOURCE_DIR}/examples/achilles/achilles.urdf"
   CIMPC_ACHILLES_DIR="${PROJECT_SOURCE_DIR}/examples/achilles")
+# --simulator mujoco, when MuJoCo was found
+if(TARGET cimpc::mujoco)
+  target_link_libraries(cimpc-experiments PRIVATE cimpc::mujoco)
+endif()
 if(COMMAND cimpc_set_warnings)
   cimpc_set_warnings(cimpc-experiments)
 endif()

@@ -123,6 +123,11 @@ inline Aggregate aggregate(const Protocol& protocol, const std::vector<std::stri
 
   Json cells = Json::array(), pairs = Json::array();
   std::string md = "# " + protocol.name + "\n\n" + protocol.description + ".\n\n";
+  const std::string simulator = settings.contains("protocol") && settings["protocol"].contains("simulator")
+                                    ? settings["protocol"]["simulator"].get<std::string>()
+                                    : std::string("builtin");
+  s["simulator"] = simulator;
+  md += "Simulator: " + simulator + ". ";
   md += "Successes / trials (rate) [Wilson 95 % interval, %]";
   const bool has_paper = static_cast<bool>(protocol.paper);
   md += has_paper ? "; the paper's result where it reports one.\n\n" : ".\n\n";

@@ -126,6 +126,7 @@ struct RunConfig {
   bool resume = false;
   bool quiet = false;
   std::string noise_reach = "reference";
+  std::optional<std::string> simulator;  ///< overrides the settings' simulator.engine
 };
 
 /// Everything the results depend on besides the trial key: the merged walker settings, the
@@ -170,9 +171,17 @@ cimpc::sim::ControllerKind controller_kind(const std::string& name) { return cim
 int run_experiments(RunConfig c) {
   if (c.configs.empty()) c.configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
   const cimpc::Model model = cimpc::io::load_urdf(c.urdf);
-  const cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(c.configs);
+  cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(c.configs);
+  if (c.simulator) {
+    params.simulator.engine = cimpc::sim::parse_simulator_engine(*c.simulator);
+    params.simulator.validate();
+  }
+  // fail before the first trial, not in every one
+  if (params.simulator.engine == cimpc::sim::SimulatorEngine::kMujoco && !cimpc::sim::mujoco_available())
+    cimpc::sim::make_simulator(model, cimpc::Environment::flat_ground(), params.simulator);
   ProtocolSettings ps;
   ps.t_ssp = params.gait.t_ssp;
+  ps.simulator = cimpc::sim::simulator_engine_name(params.simulator.engine);
   ps.nbodies = model.nbodies;
   if (c.noise_reach == "reference") ps.noise_reach = cimpc::sim::StateNoiseReach::kReferenceOnly;
   else if (c.noise_reach == "controller") ps.noise_reach = cimpc::sim::StateNoiseReach::kWholeController;
@@ -361,6 +370,9 @@ int main(int argc, char** argv) {
                  "where state noise reaches: reference (the reference generator only, as the paper's code) "
                  "or controller (the MPC's initial state too)")
       ->capture_default_str();
+  app.add_option("--simulator", c.simulator,
+                 std::string("builtin or mujoco (default: the settings' simulator.engine, builtin)") +
+                     (cimpc::sim::mujoco_available() ? "" : "; this build has no MuJoCo"));
   app.add_flag("--quiet", c.quiet, "no progress on stderr");
 
   CLI::App* merge_cmd = app.add_subcommand("merge", "unite the outputs of shards into one result");

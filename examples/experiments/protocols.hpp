@@ -33,11 +33,12 @@ struct ProtocolSettings {
   /// paper's code, or the whole controller (the MPC's initial state too), the harsher
   sim::StateNoiseReach noise_reach = sim::StateNoiseReach::kReferenceOnly;
   int nbodies = 0;       ///< of the robot model (mass errors per body)
+  std::string simulator = "builtin";  ///< the physics engine (builtin or mujoco)
 
   Json to_json() const {
     return Json{{"t_ssp", t_ssp}, {"z0", z0},
                 {"noise_reach", noise_reach == sim::StateNoiseReach::kReferenceOnly ? "reference" : "controller"},
-                {"nbodies", nbodies}};
+                {"nbodies", nbodies}, {"simulator", simulator}};
   }
 };
 

@@ -2,7 +2,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(cimpc_packaging LANGUAGES CXX)
 
-# Comma-separated list of optional components to ask for and link: io, suitesparse.
+# Comma-separated list of optional components to ask for and link: io, suitesparse, mujoco.
 set(CIMPC_PACKAGING_COMPONENTS "" CACHE STRING "cimpc components to request, comma-separated")
 string(REPLACE "," ";" components "${CIMPC_PACKAGING_COMPONENTS}")
 

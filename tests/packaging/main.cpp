@@ -15,6 +15,12 @@
 #ifdef CIMPC_PACKAGING_WITH_SUITESPARSE
 #include <cholmod.h>
 #endif
+#ifdef CIMPC_PACKAGING_WITH_MUJOCO
+#ifndef CIMPC_HAS_MUJOCO
+#error "cimpc::mujoco must define CIMPC_HAS_MUJOCO (cimpc/sim/make_simulator.hpp reads it)"
+#endif
+#include <mujoco/mujoco.h>
+#endif
 
 int main() {
   static_assert(CIMPC_VERSION_AT_LEAST(0, 1, 0), "installed cimpc is older than 0.1.0");
@@ -60,6 +66,14 @@ int main() {
   }
   cholmod_finish(&common);
   std::printf("suitesparse component: CHOLMOD linked\n");
+#endif
+
+#ifdef CIMPC_PACKAGING_WITH_MUJOCO
+  if (mj_version() < 220) {
+    std::fprintf(stderr, "MuJoCo %d is older than 2.2\n", mj_version());
+    return 1;
+  }
+  std::printf("mujoco component: MuJoCo %d linked\n", mj_version());
 #endif
 
   std::printf("cimpc %d.%d.%d downstream build ok\n", CIMPC_VERSION_MAJOR, CIMPC_VERSION_MINOR,

@@ -264,6 +264,45 @@ TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands fi
   CHECK(s.hand_contact);
 }
 
+TEST_CASE("closed loop: touchdowns are debounced: a bouncing landing counts once", "[closed_loop][metrics]") {
+  // 1 ms steps; the left foot (spheres 0 heel, 1 toe) lands heel first and bounces, as feet do
+  // in MuJoCo's soft contact; the right foot stands throughout
+  sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 0.0, 0.0);
+  std::vector<sim::SphereContact> contacts(4);
+  hlip::HlipCommand command;
+  command.vx = 0.4;
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(24);
+  double t = 0.0;
+  const auto run = [&](bool heel, bool toe, int steps) {
+    for (int i = 0; i < steps; ++i) {
+      contacts[0].active = heel;
+      contacts[1].active = toe;
+      contacts[2].active = contacts[3].active = true;
+      metrics.add_step(t, command, 0.0, v, contacts);
+      t += 0.001;
+    }
+  };
+  run(true, true, 50);    // standing: no touchdown
+  run(false, false, 3);   // a 3 ms lift is no flight
+  run(false, true, 20);   // ... so this is no (toe-first) touchdown
+  run(false, false, 200); // swing
+  run(true, false, 2);    // heel touches, bounces off for 2 ms, touches again
+  run(false, false, 2);
+  run(true, false, 1);
+  run(false, true, 1);    // one step on the toe only, still the same landing
+  run(true, true, 100);
+  sim::RunSummary s;
+  metrics.summarize(s);
+  CHECK(s.forward_touchdowns == 1);
+  CHECK(s.heel_first_fraction == 1.0);
+  // a scuff shorter than the contact minimum after a flight is no touchdown either
+  run(false, false, 100);
+  run(false, true, 3);
+  run(false, false, 100);
+  metrics.summarize(s);
+  CHECK(s.forward_touchdowns == 1);
+}
+
 TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan times", "[closed_loop][metrics]") {
   sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 1.0, 2.0);
   const std::vector<sim::SphereContact> contacts(4);

@@ -55,13 +55,14 @@ inline std::string format_summary_field(const std::vector<SummaryField>& fields,
   throw Error("summary: no field '" + key + "'");
 }
 
-/// summary.json as a JSON object: scenario, controller, fell, failure, hand_contact and the
+/// summary.json as a JSON object: scenario, controller, simulator, fell, failure, hand_contact and the
 /// summary_fields, each rounded to its decimals (non-finite values are null).
 inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, const std::string& controller,
                                         const sim::RunSummary& s) {
   nlohmann::ordered_json j;
   j["scenario"] = scenario;
   j["controller"] = controller;
+  j["simulator"] = s.simulator;
   j["fell"] = s.fell;
   j["failure"] = s.failure;
   j["hand_contact"] = s.hand_contact;

@@ -42,6 +42,32 @@ inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
   s.contact_tolerance = m.get<double>("contact_tolerance", s.contact_tolerance);
   s.joint_damping = m.get<bool>("joint_damping", s.joint_damping);
   s.torque_limits = m.get<bool>("torque_limits", s.torque_limits);
+  if (m.has("engine")) {
+    try {
+      s.engine = sim::parse_simulator_engine(m.get<std::string>("engine", "builtin"));
+    } catch (const ConfigError& e) {
+      m.fail("engine", e.what());
+    }
+  }
+  if (auto n = m.find("mujoco")) {
+    const YamlMap mj = n->as_map({"substeps", "contact_time_constant", "contact_damping_ratio",
+                                  "impedance_min", "impedance_max", "impedance_width",
+                                  "elliptic_cone", "joint_limits"});
+    sim::MujocoParameters& p = s.mujoco;
+    p.substeps = mj.get<int>("substeps", p.substeps);
+    p.contact_time_constant = mj.get<double>("contact_time_constant", p.contact_time_constant);
+    p.contact_damping_ratio = mj.get<double>("contact_damping_ratio", p.contact_damping_ratio);
+    p.impedance_min = mj.get<double>("impedance_min", p.impedance_min);
+    p.impedance_max = mj.get<double>("impedance_max", p.impedance_max);
+    p.impedance_width = mj.get<double>("impedance_width", p.impedance_width);
+    p.elliptic_cone = mj.get<bool>("elliptic_cone", p.elliptic_cone);
+    p.joint_limits = mj.get<bool>("joint_limits", p.joint_limits);
+    try {
+      p.validate(s.time_step);
+    } catch (const ConfigError& e) {
+      n->throw_error(e.what());
+    }
+  }
   try {
     s.validate();
   } catch (const ConfigError& e) {
@@ -136,7 +162,8 @@ inline sim::WalkerParameters read_walker_parameters(
   if (auto n = top.find("simulator")) {
     read_simulator(n->as_map({"time_step", "contact_stiffness", "contact_damping",
                               "friction_coefficient", "max_penetration", "contact_iterations",
-                              "contact_tolerance", "joint_damping", "torque_limits"}),
+                              "contact_tolerance", "joint_damping", "torque_limits", "engine",
+                              "mujoco"}),
                    p.simulator);
   }
   if (auto n = top.find("pd")) read_pd(n->as_map({"kp_leg", "kd_leg", "kp_arm", "kd_arm"}), p);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -15,7 +16,7 @@
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/sim/scenario.hpp"
-#include "cimpc/sim/simulator.hpp"
+#include "cimpc/sim/make_simulator.hpp"
 
 namespace cimpc::sim {
 
@@ -158,6 +159,7 @@ struct ReplanRecord {
 
 /// What summary.json reports.
 struct RunSummary {
+  std::string simulator = "builtin";  ///< the engine that ran it (simulator_engine_name)
   bool fell = false;
   std::string failure;  ///< why the run stopped early, empty otherwise
   double duration_s = 0;
@@ -263,12 +265,12 @@ class WalkingController {
   /// @return whether it replanned: the steps whose time solve_ms_* report
   virtual bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                       const Eigen::VectorXd& q_initial, const Eigen::VectorXd& v_initial,
-                      const hlip::HlipCommand& command, double heading, Simulator::PdTarget& target,
+                      const hlip::HlipCommand& command, double heading, PdTarget& target,
                       Eigen::Ref<Eigen::VectorXd> tau) = 0;
 
   /// update() with one measured state for the reference and the MPC.
   bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const hlip::HlipCommand& command,
-              double heading, Simulator::PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) {
+              double heading, PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) {
     return update(t, q, v, q, v, command, heading, target, tau);
   }
 
@@ -288,7 +290,7 @@ class HlipController final : public WalkingController {
   /// The joint PD acts on the simulator's clean state; q_initial, v_initial are not used.
   bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& /*q_initial*/,
               const Eigen::VectorXd& /*v_initial*/, const hlip::HlipCommand& command, double heading,
-              Simulator::PdTarget& target, Eigen::Ref<Eigen::VectorXd> /*tau*/) override {
+              PdTarget& target, Eigen::Ref<Eigen::VectorXd> /*tau*/) override {
     const hlip::ReferenceTrajectory& ref = planner_.plan(t, q, v, command, heading).reference;
     const Eigen::VectorXd &q0 = ref.q[0], &q1 = ref.q[1];
     for (int leg_q : {7, 16}) {
@@ -341,7 +343,7 @@ class MpcController final : public WalkingController {
   using WalkingController::update;
   bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
               const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading,
-              Simulator::PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) override {
+              PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) override {
     const bool replan = t + 1e-9 >= next_replan_;
     if (replan) {
       const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
@@ -423,20 +425,31 @@ inline std::unique_ptr<WalkingController> make_controller(ControllerKind kind, c
 
 /// The scores of a run (§13), accumulated after each simulator step: touchdowns heel or toe
 /// first, base v_x error in the hold window, hand contact, and the controller's replan times.
+///
+/// Touchdowns are debounced so that they mean the same in every engine (MuJoCo's soft contact
+/// lets a landing foot bounce for a few steps): a foot is airborne after none of its spheres
+/// touched for `min_flight` seconds, and it lands when, airborne, it then keeps some sphere in
+/// contact for `min_contact` seconds; the spheres touching at the first step of that contact
+/// say heel-first, toe-first or flat, under the command of that step.
 class RunMetrics {
  public:
   /// @param sphere_names the model's contact spheres: "left*" / "right*" named "*heel*" or
   ///        "*toe*" are the feet, the others hands
   /// @param hold_start, hold_end the window in which v_x tracking is scored [s]
   /// @param expected_replans room reserved for the replan times
+  /// @param min_flight, min_contact the debouncing of touchdowns [s]
   RunMetrics(const std::vector<std::string>& sphere_names, double hold_start, double hold_end,
-             std::size_t expected_replans = 0)
-      : was_active_(sphere_names.size(), false), hold_start_(hold_start), hold_end_(hold_end) {
+             std::size_t expected_replans = 0, double min_flight = 0.005, double min_contact = 0.005)
+      : num_spheres_(sphere_names.size()),
+        hold_start_(hold_start),
+        hold_end_(hold_end),
+        min_flight_(min_flight),
+        min_contact_(min_contact) {
     for (int s = 0; s < static_cast<int>(sphere_names.size()); ++s) {
       const std::string& n = sphere_names[s];
       const int side = n.rfind("left", 0) == 0 ? 0 : 1;
-      if (n.find("heel") != std::string::npos) heel_index_[side] = s;
-      else if (n.find("toe") != std::string::npos) toe_index_[side] = s;
+      if (n.find("heel") != std::string::npos) feet_[side].heel = s;
+      else if (n.find("toe") != std::string::npos) feet_[side].toe = s;
       else hand_index_.push_back(s);
     }
     controller_ms_.reserve(expected_replans);
@@ -450,25 +463,30 @@ class RunMetrics {
   /// v and contacts the state after the step. Does not allocate.
   void add_step(double t, const hlip::HlipCommand& command, double heading, const Eigen::VectorXd& v,
                 const std::vector<SphereContact>& contacts) {
-    CIMPC_CHECK_SIZE(contacts.size(), was_active_.size(), "contacts");
-    // touchdowns: a foot with neither sphere in contact before, one (not both) now
-    for (int side = 0; side < 2; ++side) {
-      const int h = heel_index_[side], k = toe_index_[side];
-      if (h < 0 || k < 0) continue;
-      const bool was_airborne = !was_active_[h] && !was_active_[k];
-      if (!was_airborne || !(contacts[h].active || contacts[k].active)) continue;
-      if (contacts[h].active && contacts[k].active) continue;  // flat landing: neither
-      if (command.vx > 0.05) {
-        ++forward_touchdowns_;
-        if (contacts[h].active) ++heel_first_;
-      } else if (command.vx < -0.05) {
-        ++backward_touchdowns_;
-        if (contacts[k].active) ++toe_first_;
+    CIMPC_CHECK_SIZE(contacts.size(), num_spheres_, "contacts");
+    for (Foot& foot : feet_) {
+      if (foot.heel < 0 || foot.toe < 0) continue;
+      const bool heel = contacts[foot.heel].active, toe = contacts[foot.toe].active;
+      if (heel || toe) {
+        if (!foot.touching) {  // the first step of a contact
+          foot.touching = true;
+          foot.contact_start = t;
+          foot.heel_first = heel && !toe;
+          foot.toe_first = toe && !heel;
+          foot.vx_at_contact = command.vx;
+        }
+        if (foot.airborne && t - foot.contact_start >= min_contact_) {
+          foot.airborne = false;
+          count_touchdown(foot);
+        }
+        foot.last_touch = t;
+      } else {
+        foot.touching = false;
+        if (!foot.airborne && t - foot.last_touch >= min_flight_) foot.airborne = true;
       }
     }
     for (int s : hand_index_)
       if (contacts[s].active) hand_contact_ = true;
-    for (std::size_t s = 0; s < contacts.size(); ++s) was_active_[s] = contacts[s].active;
     // velocity tracking in the hold phase: base vx in the commanded heading frame
     if (t >= hold_start_ && t < hold_end_) {
       const double vx_heading = std::cos(heading) * v[3] + std::sin(heading) * v[4];
@@ -497,10 +515,31 @@ class RunMetrics {
   }
 
  private:
-  std::vector<bool> was_active_;  ///< per sphere, after the previous step
-  int heel_index_[2] = {-1, -1}, toe_index_[2] = {-1, -1};
+  struct Foot {
+    int heel = -1, toe = -1;
+    bool airborne = false;  ///< debounced; a run starts standing
+    bool touching = false;  ///< some sphere in contact at the last step
+    double last_touch = -std::numeric_limits<double>::infinity();
+    double contact_start = 0, vx_at_contact = 0;
+    bool heel_first = false, toe_first = false;
+  };
+
+  // a landing: heel or toe first (a flat landing is neither), forward or backward by the command
+  void count_touchdown(const Foot& foot) {
+    if (!foot.heel_first && !foot.toe_first) return;
+    if (foot.vx_at_contact > 0.05) {
+      ++forward_touchdowns_;
+      if (foot.heel_first) ++heel_first_;
+    } else if (foot.vx_at_contact < -0.05) {
+      ++backward_touchdowns_;
+      if (foot.toe_first) ++toe_first_;
+    }
+  }
+
+  std::size_t num_spheres_;
+  Foot feet_[2];
   std::vector<int> hand_index_;
-  double hold_start_, hold_end_;
+  double hold_start_, hold_end_, min_flight_, min_contact_;
   int forward_touchdowns_ = 0, backward_touchdowns_ = 0, heel_first_ = 0, toe_first_ = 0;
   bool hand_contact_ = false;
   double vx_abs_error_sum_ = 0, vx_sq_error_sum_ = 0;
@@ -522,7 +561,7 @@ class StateMeasurement {
   StateMeasurement(double noise_std, bool on_quaternion, unsigned seed)
       : noise_std_(noise_std), first_q_(on_quaternion ? 0 : 4), rng_(seed) {}
 
-  void read(const Simulator& simulator, Eigen::VectorXd& q, Eigen::VectorXd& v) {
+  void read(const SimulatorInterface& simulator, Eigen::VectorXd& q, Eigen::VectorXd& v) {
     q = simulator.q();
     v = simulator.v();
     if (noise_std_ > 0) {
@@ -540,7 +579,7 @@ class StateMeasurement {
 };
 
 /// A log row of the simulator's state after a step.
-inline LogRow log_row(const Simulator& simulator, const hlip::HlipCommand& command, double heading,
+inline LogRow log_row(const SimulatorInterface& simulator, const hlip::HlipCommand& command, double heading,
                       double controller_ms) {
   LogRow row;
   row.t = simulator.time();
@@ -571,9 +610,11 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
   CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
   CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
-  Simulator simulator(perturb_link_masses(scale_link_masses(model, scenario.link_mass_scale),
-                                          scenario.link_mass_factors),
-                      scenario.environment, params.simulator);
+  const std::unique_ptr<SimulatorInterface> engine =
+      make_simulator(perturb_link_masses(scale_link_masses(model, scenario.link_mass_scale),
+                                         scenario.link_mass_factors),
+                     scenario.environment, params.simulator);
+  SimulatorInterface& simulator = *engine;
   simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
   const std::unique_ptr<WalkingController> ctrl = make_controller(controller, model, scenario, params);
   const double dt = params.simulator.time_step;
@@ -593,7 +634,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   double heading = 0.0;  // integrated commanded yaw
   double next_log = 0;
 
-  Simulator::PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+  PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
   for (int i = 0; i < steps; ++i) {
@@ -637,6 +678,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   RunSummary& s = result.summary;
+  s.simulator = simulator_engine_name(params.simulator.engine);
   metrics.summarize(s);
   s.duration_s = simulator.time();
   s.distance_m = (simulator.q().segment<2>(4) - q_start.segment<2>(4)).norm();

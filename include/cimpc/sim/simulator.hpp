@@ -13,48 +13,9 @@
 #include "cimpc/contact/signed_distance.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/multibody/configuration.hpp"
+#include "cimpc/sim/simulator_interface.hpp"
 
 namespace cimpc::sim {
-
-/// The simulation stopped because its state is no longer meaningful (NaN, deep penetration).
-class SimulationError : public NumericalError {
- public:
-  explicit SimulationError(const std::string& what) : NumericalError(what) {}
-};
-
-/// Settings of the built-in simulator (docs/simulator.md sizes them for Achilles).
-struct SimulatorParameters {
-  double time_step = 1e-3;            ///< [s]
-  double contact_stiffness = 5e4;     ///< normal stiffness per sphere [N/m]
-  double contact_damping = 500.0;     ///< normal damping per sphere [N s/m], implicit
-  double friction_coefficient = 0.82; ///< Coulomb mu (Drake's combined 0.7 / 1.0)
-  double max_penetration = 0.05;      ///< deeper than this stops the run [m]
-  int contact_iterations = 50;        ///< projected Gauss-Seidel sweeps per step
-  double contact_tolerance = 1e-10;   ///< PGS stops when impulses change less [N s]
-  bool joint_damping = true;          ///< model.damping, implicit
-  bool torque_limits = true;          ///< clamp joint torques to model.effort_limit
-
-  void validate() const {
-    auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-    if (!positive(time_step)) throw ConfigError("simulator: time_step must be > 0");
-    if (!positive(contact_stiffness)) throw ConfigError("simulator: contact_stiffness must be > 0");
-    if (!(contact_damping >= 0 && std::isfinite(contact_damping)))
-      throw ConfigError("simulator: contact_damping must be >= 0");
-    if (!(friction_coefficient >= 0 && std::isfinite(friction_coefficient)))
-      throw ConfigError("simulator: friction_coefficient must be >= 0");
-    if (!positive(max_penetration)) throw ConfigError("simulator: max_penetration must be > 0");
-    if (contact_iterations < 1) throw ConfigError("simulator: contact_iterations must be >= 1");
-  }
-};
-
-/// Contact state of one robot sphere after a step.
-struct SphereContact {
-  bool active = false;
-  double phi = std::numeric_limits<double>::infinity();  ///< signed distance [m]
-  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();      ///< average force on the robot [N]
-  double normal_force = 0;  ///< its component along the contact normal [N], >= 0
-  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();      ///< contact point
-};
 
 /// Semi-implicit (symplectic) Euler on the rigid-body dynamics with its own contact model:
 ///
@@ -69,7 +30,7 @@ struct SphereContact {
 /// projected Gauss-Seidel on the Delassus operator W = J (M + dt D)^-1 J^T, so friction and
 /// damping are implicit and the step is stable at 1 kHz for Achilles (simulator-notes.md).
 /// This is deliberately not the optimizer's smooth force-at-a-distance model.
-class Simulator {
+class Simulator final : public SimulatorInterface {
  public:
   Simulator(const Model& model, const Environment& environment, const SimulatorParameters& params)
       : model_(model), env_(environment), params_(params), data_(model_), llt_(model.nv) {
@@ -104,17 +65,17 @@ class Simulator {
     active_.reserve(static_cast<std::size_t>(ns));
   }
 
-  const Model& model() const { return model_; }
-  const Eigen::VectorXd& q() const { return q_; }
-  const Eigen::VectorXd& v() const { return v_; }
-  double time() const { return time_; }
-  const std::vector<SphereContact>& contacts() const { return contacts_; }
-  const SimulatorParameters& parameters() const { return params_; }
+  const Model& model() const override { return model_; }
+  const Eigen::VectorXd& q() const override { return q_; }
+  const Eigen::VectorXd& v() const override { return v_; }
+  double time() const override { return time_; }
+  const std::vector<SphereContact>& contacts() const override { return contacts_; }
+  const SimulatorParameters& parameters() const override { return params_; }
   /// The generalized force applied in the last step (after torque limits).
-  const Eigen::VectorXd& applied_force() const { return applied_; }
+  const Eigen::VectorXd& applied_force() const override { return applied_; }
 
   /// Set the state; q must be a valid configuration (unit quaternion).
-  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t = 0.0) {
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t = 0.0) override {
     check_configuration(model_, q);
     check_vector<double>(v, model_.nv, "v");
     q_ = q;
@@ -122,24 +83,15 @@ class Simulator {
     time_ = t;
   }
 
-  /// Advance one time step under the generalized force tau (size nv, public layout; e.g.
-  /// actuator torques on the joint rows and a push on the base rows).
-  void step(const Eigen::VectorXd& tau) { step(tau, nullptr); }
-
-  /// Joint-space PD targets applied implicitly inside the step (as Drake's discrete solver
-  /// does for its actuator PD): the actuator torque is evaluated at the new velocity,
-  ///   u = -Kp (q + dt v+ - q_ref) - Kd (v+ - v_ref)   (plus the feed-forward in tau),
-  /// so stiff gains on light links stay stable at 1 kHz. Joints whose total torque would
-  /// exceed the effort limit fall back to the saturated explicit torque.
-  struct PdTarget {
-    Eigen::VectorXd q_ref;  ///< size nq
-    Eigen::VectorXd v_ref;  ///< size nv
-    Eigen::VectorXd kp;     ///< size nv (base entries must be 0)
-    Eigen::VectorXd kd;     ///< size nv (base entries must be 0)
-  };
+  using SimulatorInterface::step;
+  /// The built-in PD is implicit as Drake's discrete solver makes its actuator PD: the actuator
+  /// torque is evaluated at the new velocity, u = -Kp (q + dt v+ - q_ref) - Kd (v+ - v_ref)
+  /// (plus the feed-forward in tau). Joints whose total torque would exceed the effort limit
+  /// fall back to the saturated explicit torque.
+  using PdTarget = sim::PdTarget;
 
   /// Allocates nothing (every buffer is sized in the constructor).
-  void step(const Eigen::VectorXd& tau, const PdTarget* pd) {
+  void step(const Eigen::VectorXd& tau, const PdTarget* pd) override {
     check_vector<double>(tau, model_.nv, "tau");
     const double dt = params_.time_step;
     const int nv = model_.nv;
