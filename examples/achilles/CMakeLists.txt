@@ -20,3 +20,8 @@ endif()
 if(COMMAND cimpc_set_warnings)
   cimpc_set_warnings(achilles_walk)
 endif()
+if(CIMPC_BUILD_TESTS)
+  # bad input: named errors, exit 1, the output folder untouched (tests/cli)
+  add_test(NAME achilles_walk_bad_inputs
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/cli/achilles_walk_bad_inputs.sh" $<TARGET_FILE:achilles_walk>)
+endif()

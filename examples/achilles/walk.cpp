@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -34,13 +35,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--controller", controller_name, "proposed (HLIP + CI-MPC), mpc (CI-MPC only) or hlip (HLIP only)")
       ->capture_default_str();
-  app.add_option("--duration", duration, "simulated time [s], > 0 (default: the scenario's, 16 s for walk)")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", duration, "simulated time [s], in (0, 3600] (default: the scenario's, 16 s for walk)");
   app.add_option("--seed", seed, "seed of the scenario's random draws (push time, terrain, noise)")
       ->capture_default_str();
   app.add_option("--push-time", push_time,
-                 "start of the push [s], >= 0 (push and wall; default: drawn from --seed)")
-      ->check(CLI::NonNegativeNumber);
+                 "start of the push [s], >= 0 (push and wall; default: drawn from --seed)");
   app.add_option("--simulator", simulator_name,
                  std::string("builtin or mujoco (default: the settings' simulator.engine, builtin)") +
                      (cimpc::sim::mujoco_available() ? "" : "; this build has no MuJoCo"));
@@ -53,9 +52,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    // a NaN passes CLI11's range checks (every comparison with it is false)
-    if (duration && !std::isfinite(*duration)) throw cimpc::ConfigError("--duration must be a finite number of seconds");
-    if (push_time && !std::isfinite(*push_time)) throw cimpc::ConfigError("--push-time must be a finite number of seconds");
+    // checked here, not by CLI11: its range messages print DBL_MAX in full, and a NaN passes them
+    const auto number = [](double x) {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    };
+    if (duration && !(*duration > 0 && *duration <= cimpc::sim::Scenario::kMaxDuration))
+      throw cimpc::ConfigError("--duration must be in (0, 3600] s, got " + number(*duration));
+    if (push_time && !(*push_time >= 0 && std::isfinite(*push_time)))
+      throw cimpc::ConfigError("--push-time must be a finite time >= 0 s, got " + number(*push_time));
     const cimpc::Model model = cimpc::io::load_urdf(urdf);
     cimpc::sim::Scenario scenario = cimpc::sim::make_scenario(scenario_name, seed);
     if (duration) scenario.duration = *duration;
@@ -87,8 +93,10 @@ int main(int argc, char** argv) {
     const cimpc::sim::RunResult run =
         cimpc::sim::run_closed_loop(model, scenario, controller, params, progress);
     if (!quiet && terminal) std::fprintf(stderr, "\n");
-    cimpc::io::write_walk_log_csv(out_dir + "/log.csv", model, run);
-    cimpc::io::write_walk_summary_json(out_dir + "/summary.json", scenario_name, controller_name, run.summary);
+    // a run that stopped in its first step has nothing to show: say why, write nothing
+    if (run.log.empty())
+      throw cimpc::Error("the run stopped in its first step: " +
+                         (run.summary.failure.empty() ? std::string("no log row") : run.summary.failure));
     const auto& s = run.summary;
     const auto fields = cimpc::io::summary_fields(s);
     const auto field = [&](const char* key) { return cimpc::io::format_summary_field(fields, key); };
@@ -100,21 +108,43 @@ int main(int argc, char** argv) {
     report.bundle_path = CIMPC_REPORT_JS;
     report.title = "achilles_walk: " + scenario_name + " / " + controller_name + " (" + s.simulator + ")";
     report.subtitle = outcome + (s.fell ? ": " + s.failure : std::string());
-    std::string written = "log.csv, summary.json";
-    if (std::filesystem::exists(report.bundle_path)) {
-      cimpc::io::write_walk_report_html(out_dir + "/report.html", model, scenario, run, report);
-      written += ", report.html";
-    } else {
+    const bool with_report = std::filesystem::exists(report.bundle_path);
+
+    // All or nothing: the previous run's outputs go first, so the folder never mixes two runs;
+    // each file is written whole (temporary name, checked, renamed), and when one fails the
+    // ones already written are removed again.
+    // (the figures are tools/plots/plot_run.py's, which scripts/run.sh draws from log.csv)
+    const std::vector<std::string> outputs = {"log.csv",      "summary.json", "report.html",
+                                              "velocity.png", "velocity.svg", "gait.png",
+                                              "gait.svg",     "torques.png",  "torques.svg"};
+    for (const std::string& name : outputs) std::filesystem::remove(out_dir + "/" + name);
+    std::vector<std::string> written;
+    try {
+      cimpc::io::write_walk_log_csv(out_dir + "/log.csv", model, run);
+      written.push_back("log.csv");
+      cimpc::io::write_walk_summary_json(out_dir + "/summary.json", scenario_name, controller_name, run.summary);
+      written.push_back("summary.json");
+      if (with_report) {
+        cimpc::io::write_walk_report_html(out_dir + "/report.html", model, scenario, run, report);
+        written.push_back("report.html");
+      }
+    } catch (...) {
+      std::error_code ignored;
+      for (const std::string& name : written) std::filesystem::remove(out_dir + "/" + name, ignored);
+      throw;
+    }
+    if (!with_report)
       std::fprintf(stderr, "achilles_walk: WARNING: no report.html: the page bundle %s is missing "
                            "(bash tools/report/build.sh; needs node and npm)\n", CIMPC_REPORT_JS);
-    }
     std::printf("%s/%s (%s): %s, distance %s m, mean |vx error| %s m/s (hold), heel-first %s, "
                 "real-time factor %s\n",
                 scenario_name.c_str(), controller_name.c_str(), s.simulator.c_str(), outcome.c_str(), field("distance_m").c_str(),
                 field("mean_abs_vx_error_hold").c_str(), field("heel_first_fraction").c_str(),
                 field("real_time_factor").c_str());
     if (s.fell) std::printf("reason: %s\n", s.failure.c_str());
-    std::printf("wrote %s into %s\n", written.c_str(), out_dir.c_str());
+    std::string list;
+    for (const std::string& name : written) list += (list.empty() ? "" : ", ") + name;
+    std::printf("wrote %s into %s\n", list.c_str(), out_dir.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "achilles_walk: error: %s\n", e.what());

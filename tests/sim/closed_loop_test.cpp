@@ -200,6 +200,26 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   CHECK_THROWS_WITH(read("mpc:\n  solver:\n    method: newton\n"), Catch::Contains("method"));
   CHECK_THROWS_WITH(read("walker:\n  heading_gain: -1\n"), Catch::Contains("heading_gain"));
   CHECK_THROWS_AS(read("simulator: [1, 2"), YamlError);
+  // every setting has a range, named with the key and the value found
+  const std::pair<const char*, const char*> out_of_range[] = {
+      {"walker:\n  fall_height: -1e9\n", "walker.yaml:2: 'walker.fall_height' must be in [0, 10], got -1e+09"},
+      {"hlip:\n  ux_max: -1\n", "walker.yaml:2: 'hlip.ux_max' must be in (0, 5], got -1"},
+      {"hlip:\n  z_apex: -0.1\n", "walker.yaml:2: 'hlip.z_apex' must be in [0, 0.5], got -0.1"},
+      {"hlip:\n  blend_rho1: -1e300\n", "walker.yaml:2: 'hlip.blend_rho1' must be in (0, 1000], got -1e+300"},
+      {"mpc:\n  iterations: 1000000\n", "walker.yaml:2: 'mpc.iterations' must be in [1, 50], got 1000000"},
+      {"mpc:\n  num_steps: 100000\n", "walker.yaml:2: 'mpc.num_steps' must be in [1, 200], got 100000"},
+      {"mpc:\n  Qv: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, -2]\n",
+       "walker.yaml:2: 'mpc.Qv' entry 23 must be in [0, 1e+09], got -2"},
+      {"simulator:\n  time_step: 1\n", "walker.yaml:2: 'simulator.time_step' must be in (0, 0.01], got 1"},
+      {"simulator:\n  mujoco: {substeps: 0}\n", "simulator.mujoco: substeps must be in [1, 1000]"},
+      {"pd:\n  kp_arm: [1, 2, 3, -4]\n", "walker.yaml:2: 'pd.kp_arm' entry 3 must be in [0, 1e+06], got -4"},
+      {"mpc:\n  solver:\n    max_iterations: 4\n",
+       "walker.yaml:3: 'mpc.solver.max_iterations' is set by mpc.iterations in a walker file"},
+  };
+  for (const auto& [text, message] : out_of_range) {
+    INFO(text);
+    CHECK_THROWS_WITH(read(text), Catch::Contains(message));
+  }
   // a partial file changes only what it names
   const sim::WalkerParameters p = read("mpc:\n  iterations: 5\nwalker:\n  plan_turns: false\n");
   CHECK(p.mpc.iterations == 5);

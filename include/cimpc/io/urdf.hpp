@@ -16,6 +16,7 @@
 #include <tinyxml2.h>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/io/text_file.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/multibody/joint.hpp"
 #include "cimpc/multibody/model.hpp"
@@ -582,12 +583,10 @@ inline Model load_urdf_string(const std::string& xml, const UrdfOptions& options
 }
 
 inline Model load_urdf(const std::string& path, const UrdfOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ParseError(path + ": cannot open URDF file");
-  std::ostringstream contents;
-  contents << file.rdbuf();
-  if (file.bad()) throw ParseError(path + ": cannot read URDF file");
-  return load_urdf_string(contents.str(), options, path);
+  std::string error;
+  const std::optional<std::string> text = read_text_file(path, "URDF", error);
+  if (!text) throw ParseError(error);
+  return load_urdf_string(*text, options, path);
 }
 
 }  // namespace cimpc::io

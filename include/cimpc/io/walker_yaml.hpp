@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,46 @@ namespace cimpc::internal::walker_yaml {
 using io::YamlMap;
 using io::YamlNode;
 
+/// An allowed interval for a setting: [lo, hi], or (lo, hi] when lo_open. The bounds keep a
+/// value physically meaningful and a run's time and memory bounded (docs/reliability.md).
+struct Range {
+  double lo, hi;
+  bool lo_open = false;
+  bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && x <= hi; }
+  std::string text() const {
+    std::ostringstream s;
+    s << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+    return s.str();
+  }
+};
+inline constexpr Range kPositive{0, 1e12, true};
+
+// `value` replaced by the key's when present, then checked against the range, key named.
+inline double ranged(const YamlMap& m, const char* key, double value, Range range) {
+  value = m.get<double>(key, value);
+  if (!range.contains(value)) {
+    std::ostringstream s;
+    s << "must be in " << range.text() << ", got " << value;
+    m.fail(key, s.str());
+  }
+  return value;
+}
+inline int ranged_int(const YamlMap& m, const char* key, int value, int lo, int hi) {
+  value = m.get<int>(key, value);
+  if (value < lo || value > hi)
+    m.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(value));
+  return value;
+}
+// every entry of a vector in the range
+inline void check_entries(const YamlMap& m, const char* key, const Eigen::VectorXd& x, Range range) {
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (range.contains(x[i])) continue;
+    std::ostringstream s;
+    s << "entry " << i << " must be in " << range.text() << ", got " << x[i];
+    m.fail(key, s.str());
+  }
+}
+
 // A 5-vector per leg (hip yaw, hip roll, hip pitch, knee, ankle) and a 4-vector per arm
 // (shoulder pitch, roll, yaw, elbow), the same on both sides, into a 24-vector by velocity index.
 inline void set_limb_entries(Eigen::VectorXd& by_v, const Eigen::VectorXd& leg,
@@ -33,13 +74,14 @@ inline void set_limb_entries(Eigen::VectorXd& by_v, const Eigen::VectorXd& leg,
 }
 
 inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
-  s.time_step = m.get<double>("time_step", s.time_step);
-  s.contact_stiffness = m.get<double>("contact_stiffness", s.contact_stiffness);
-  s.contact_damping = m.get<double>("contact_damping", s.contact_damping);
-  s.friction_coefficient = m.get<double>("friction_coefficient", s.friction_coefficient);
-  s.max_penetration = m.get<double>("max_penetration", s.max_penetration);
-  s.contact_iterations = m.get<int>("contact_iterations", s.contact_iterations);
-  s.contact_tolerance = m.get<double>("contact_tolerance", s.contact_tolerance);
+  // 10 ms at most: the joint PD and contact run at this step
+  s.time_step = ranged(m, "time_step", s.time_step, {0, 0.01, true});
+  s.contact_stiffness = ranged(m, "contact_stiffness", s.contact_stiffness, {0, 1e9, true});
+  s.contact_damping = ranged(m, "contact_damping", s.contact_damping, {0, 1e7});
+  s.friction_coefficient = ranged(m, "friction_coefficient", s.friction_coefficient, {0, 10});
+  s.max_penetration = ranged(m, "max_penetration", s.max_penetration, {0, 1, true});
+  s.contact_iterations = ranged_int(m, "contact_iterations", s.contact_iterations, 1, 10000);
+  s.contact_tolerance = ranged(m, "contact_tolerance", s.contact_tolerance, {0, 1, true});
   s.joint_damping = m.get<bool>("joint_damping", s.joint_damping);
   s.torque_limits = m.get<bool>("torque_limits", s.torque_limits);
   if (m.has("engine")) {
@@ -80,8 +122,8 @@ inline void read_pd(const YamlMap& m, sim::WalkerParameters& p) {
     Eigen::VectorXd leg = by_v.segment(6, 5), arm = by_v.segment(11, 4);
     if (m.has(leg_key)) leg = m.get_vector(leg_key, 5);
     if (m.has(arm_key)) arm = m.get_vector(arm_key, 4);
-    if ((leg.array() < 0).any()) m.fail(leg_key, "gains must be >= 0");
-    if ((arm.array() < 0).any()) m.fail(arm_key, "gains must be >= 0");
+    check_entries(m, leg_key, leg, {0, 1e6});
+    check_entries(m, arm_key, arm, {0, 1e6});
     set_limb_entries(by_v, leg, arm);
   };
   limb("kp_leg", "kp_arm", p.kp);
@@ -89,63 +131,64 @@ inline void read_pd(const YamlMap& m, sim::WalkerParameters& p) {
 }
 
 inline void read_mpc(const YamlMap& m, sim::MpcParameters& mpc) {
-  mpc.num_steps = m.get<int>("num_steps", mpc.num_steps);
-  if (mpc.num_steps < 1) m.fail("num_steps", "must be >= 1");
-  mpc.time_step = m.get<double>("time_step", mpc.time_step);
-  if (!(mpc.time_step > 0)) m.fail("time_step", "must be > 0");
-  mpc.iterations = m.get<int>("iterations", mpc.iterations);
-  if (mpc.iterations < 1) m.fail("iterations", "must be >= 1");
-  mpc.replan_period = m.get<double>("replan_period", mpc.replan_period);
-  if (!(mpc.replan_period > 0)) m.fail("replan_period", "must be > 0");
+  // a replan's time and memory grow with N and the iterations: 200 knots (4x the paper's 25
+  // ... 50) and 50 iterations bound one replan to about 0.3 s on one core
+  mpc.num_steps = ranged_int(m, "num_steps", mpc.num_steps, 1, 200);
+  mpc.time_step = ranged(m, "time_step", mpc.time_step, {0, 1, true});
+  mpc.iterations = ranged_int(m, "iterations", mpc.iterations, 1, 50);
+  mpc.replan_period = ranged(m, "replan_period", mpc.replan_period, {0, 10, true});
   const auto weight = [&](const char* key, Eigen::VectorXd& w) {
     if (!m.has(key)) return;
     w = m.get_vector(key, 24);
-    if ((w.array() < 0).any()) m.fail(key, "weights must be >= 0");
+    check_entries(m, key, w, {0, 1e9});
   };
   weight("Qq", mpc.Qq);
   weight("Qv", mpc.Qv);
   weight("R", mpc.R);
   // the paper's terminal weights are the running ones scaled (MPC.Qf_q_scaling)
-  mpc.terminal_q_scaling = m.get<double>("Qf_q_scaling", mpc.terminal_q_scaling);
-  mpc.terminal_v_scaling = m.get<double>("Qf_v_scaling", mpc.terminal_v_scaling);
-  if (!(mpc.terminal_q_scaling >= 0)) m.fail("Qf_q_scaling", "must be >= 0");
-  if (!(mpc.terminal_v_scaling >= 0)) m.fail("Qf_v_scaling", "must be >= 0");
+  mpc.terminal_q_scaling = ranged(m, "Qf_q_scaling", mpc.terminal_q_scaling, {0, 1e6});
+  mpc.terminal_v_scaling = ranged(m, "Qf_v_scaling", mpc.terminal_v_scaling, {0, 1e6});
   mpc.Qf_q = mpc.terminal_q_scaling * mpc.Qq;
   mpc.Qf_v = mpc.terminal_v_scaling * mpc.Qv;
-  if (auto solver = m.find("solver")) io::read_solver_parameters(*solver, mpc.solver);
+  if (auto solver = m.find("solver")) {
+    // one number for one fact: the walker's iterations per replan are mpc.iterations
+    if (solver->is_map() && solver->raw()["max_iterations"])
+      YamlMap(*solver).fail("max_iterations", "is set by mpc.iterations in a walker file; remove it here");
+    io::read_solver_parameters(*solver, mpc.solver);
+  }
   mpc.solver.max_iterations = mpc.iterations;
 }
 
 inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
   hlip::Hlip3dParameters& h = p.reference.hlip;
   constexpr double kDeg = std::numbers::pi / 180.0;
-  h.hlip.t_ssp = m.get<double>("t_ssp", h.hlip.t_ssp);
-  if (!(h.hlip.t_ssp > 0)) m.fail("t_ssp", "must be > 0");
+  h.hlip.t_ssp = ranged(m, "t_ssp", h.hlip.t_ssp, {0.05, 2.0});
   p.gait.t_ssp = h.hlip.t_ssp;  // one step duration for the clock and the planner
   // §4.2: the clock reads the previous tick's time (as coded) or the current one
   p.gait.lagged_phase = m.get<bool>("lagged_phase", p.gait.lagged_phase);
-  h.hlip.gravity = m.get<double>("gravity", h.hlip.gravity);
-  h.swing.apex_height = m.get<double>("z_apex", h.swing.apex_height);
-  h.swing.ground_offset = m.get<double>("z_foot_offset", h.swing.ground_offset);
+  h.hlip.gravity = ranged(m, "gravity", h.hlip.gravity, {0, 100, true});
+  h.swing.apex_height = ranged(m, "z_apex", h.swing.apex_height, {0, 0.5});
+  h.swing.ground_offset = ranged(m, "z_foot_offset", h.swing.ground_offset, {-0.2, 0.2});
   h.swing.bezier_order = m.get<int>("bezier_order", h.swing.bezier_order);
   if (h.swing.bezier_order != 5 && h.swing.bezier_order != 7) m.fail("bezier_order", "must be 5 or 7");
-  h.hip_bias = m.get<double>("hip_bias", h.hip_bias);
-  h.step_limits.ux_max = m.get<double>("ux_max", h.step_limits.ux_max);
-  h.step_limits.uy_max = m.get<double>("uy_max", h.step_limits.uy_max);
-  h.command_limits.vx_max = m.get<double>("vx_max", h.command_limits.vx_max);
-  h.command_limits.vy_max = m.get<double>("vy_max", h.command_limits.vy_max);
-  h.command_limits.wz_max = kDeg * m.get<double>("wz_max_deg", h.command_limits.wz_max / kDeg);
-  h.command_limits.z0_min = m.get<double>("z_com_lower", h.command_limits.z0_min);
-  h.command_limits.z0_max = m.get<double>("z_com_upper", h.command_limits.z0_max);
+  h.hip_bias = ranged(m, "hip_bias", h.hip_bias, {0, 1});
+  h.step_limits.ux_max = ranged(m, "ux_max", h.step_limits.ux_max, {0, 5, true});
+  h.step_limits.uy_max = ranged(m, "uy_max", h.step_limits.uy_max, {0, 5, true});
+  h.command_limits.vx_max = ranged(m, "vx_max", h.command_limits.vx_max, {0, 10, true});
+  h.command_limits.vy_max = ranged(m, "vy_max", h.command_limits.vy_max, {0, 10, true});
+  h.command_limits.wz_max = kDeg * ranged(m, "wz_max_deg", h.command_limits.wz_max / kDeg, {0, 720, true});
+  h.command_limits.z0_min = ranged(m, "z_com_lower", h.command_limits.z0_min, {0, 5, true});
+  h.command_limits.z0_max = ranged(m, "z_com_upper", h.command_limits.z0_max, {0, 5, true});
   if (!(h.command_limits.z0_min > 0 && h.command_limits.z0_min <= h.command_limits.z0_max))
     m.fail("z_com_lower", "must be > 0 and <= z_com_upper");
   // the blend normalizes its command terms by these same limits (blend_phi reads them)
   hlip::BlendParameters& b = p.reference.blend;
-  b.vx_base_threshold = m.get<double>("vx_base_threshold", b.vx_base_threshold);
-  b.vy_base_threshold = m.get<double>("vy_base_threshold", b.vy_base_threshold);
-  b.wz_base_threshold = kDeg * m.get<double>("wz_base_threshold_deg", b.wz_base_threshold / kDeg);
-  b.rho1 = m.get<double>("blend_rho1", b.rho1);
-  b.rho2 = m.get<double>("blend_rho2", b.rho2);
+  b.vx_base_threshold = ranged(m, "vx_base_threshold", b.vx_base_threshold, {0, 10, true});
+  b.vy_base_threshold = ranged(m, "vy_base_threshold", b.vy_base_threshold, {0, 10, true});
+  b.wz_base_threshold = kDeg * ranged(m, "wz_base_threshold_deg", b.wz_base_threshold / kDeg, {0, 720, true});
+  // alpha = 1/2 tanh(rho1 (phi - rho2)) + 1/2: a steepness and a point on phi's scale
+  b.rho1 = ranged(m, "blend_rho1", b.rho1, {0, 1e3, true});
+  b.rho2 = ranged(m, "blend_rho2", b.rho2, {-1e3, 1e3});
 }
 
 }  // namespace cimpc::internal::walker_yaml
@@ -190,11 +233,9 @@ inline sim::WalkerParameters read_walker_parameters(
   if (auto n = top.find("walker")) {
     const YamlMap w = n->as_map({"plan_turns", "heading_gain", "fall_height", "log_period"});
     p.plan_turns = w.get<bool>("plan_turns", p.plan_turns);
-    p.heading_gain = w.get<double>("heading_gain", p.heading_gain);
-    if (!(p.heading_gain >= 0)) w.fail("heading_gain", "must be >= 0");
-    p.fall_height = w.get<double>("fall_height", p.fall_height);
-    p.log_period = w.get<double>("log_period", p.log_period);
-    if (!(p.log_period > 0)) w.fail("log_period", "must be > 0");
+    p.heading_gain = ranged(w, "heading_gain", p.heading_gain, {0, 100});
+    p.fall_height = ranged(w, "fall_height", p.fall_height, {0, 10});
+    p.log_period = ranged(w, "log_period", p.log_period, {0, 10, true});
   }
   return p;
 }

@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/io/text_file.hpp"
 
 /// Strict reading of YAML configuration files (yaml-cpp; part of the cimpc::io target).
 ///
@@ -410,12 +411,10 @@ inline YamlNode load_yaml_string(const std::string& text, const std::string& sou
 
 /// Read and parse a YAML file; messages name it by `path` as given.
 inline YamlNode load_yaml_file(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw YamlError(path + ": cannot open YAML file", path, 0);
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw YamlError(path + ": cannot read YAML file", path, 0);
-  return load_yaml_string(text.str(), path);
+  std::string error;
+  const std::optional<std::string> text = read_text_file(path, "YAML", error);
+  if (!text) throw YamlError(error, path, 0);
+  return load_yaml_string(*text, path);
 }
 
 }  // namespace cimpc::io

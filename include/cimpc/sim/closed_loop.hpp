@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -618,7 +619,16 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
   const std::unique_ptr<WalkingController> ctrl = make_controller(controller, model, scenario, params);
   const double dt = params.simulator.time_step;
-  const int steps = static_cast<int>(std::round(scenario.duration / dt));
+  // bounded so that the step count fits and the per-step records stay below a few GB
+  constexpr double kMaxSteps = 3.6e7;  // one hour at 0.1 ms
+  const double step_count = std::round(scenario.duration / dt);
+  if (!(step_count >= 1 && step_count <= kMaxSteps)) {
+    std::ostringstream msg;
+    msg << "run_closed_loop: " << scenario.duration << " s at time_step " << dt << " s is " << step_count
+        << " steps; a run needs 1 to " << kMaxSteps << " steps";
+    throw ConfigError(msg.str());
+  }
+  const int steps = static_cast<int>(step_count);
   RunResult result;
   for (const auto& s : model.contact_spheres) result.sphere_names.push_back(s.name);
   RunMetrics metrics(result.sphere_names, scenario.hold_start, scenario.hold_end,

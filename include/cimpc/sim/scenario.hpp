@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -112,8 +113,16 @@ struct Scenario {
     pushes.front().start = start;
   }
 
+  /// Longest simulated run [s]: the log keeps about 1 kB per 10 ms row, so an hour is about
+  /// 0.4 GB of memory (docs/reliability.md).
+  static constexpr double kMaxDuration = 3600.0;
+
   void validate() const {
-    if (!(duration > 0)) throw ConfigError("scenario '" + name + "': duration must be > 0");
+    if (!(duration > 0 && duration <= kMaxDuration)) {
+      std::ostringstream msg;
+      msg << "scenario '" << name << "': duration must be in (0, " << kMaxDuration << "] s, got " << duration;
+      throw ConfigError(msg.str());
+    }
     for (const Push& p : pushes) {
       if (!(std::isfinite(p.start) && p.start >= 0 && std::isfinite(p.duration) && p.duration >= 0))
         throw ConfigError("scenario '" + name + "': a push needs finite start >= 0 and duration >= 0");
