@@ -157,13 +157,13 @@ void write_results(const fs::path& dir, const Protocol& protocol, const std::vec
                    const std::string& commit, const std::string& shard) {
   std::string lines;
   for (const Json& r : records) lines += r.dump() + "\n";
-  ex::write_text_atomically((dir / "trials.jsonl").string(), lines);
+  cimpc::io::write_file_atomically((dir / "trials.jsonl").string(), lines);
   Aggregate a = aggregate(protocol, controllers, records, settings, hash);
   a.summary["commit"] = commit;
   if (!shard.empty()) a.summary["shard"] = shard;
-  ex::write_text_atomically((dir / "summary.json").string(), a.summary.dump(2) + "\n");
-  ex::write_text_atomically((dir / "table.md").string(), a.table_md);
-  ex::write_text_atomically((dir / "table.csv").string(), a.table_csv);
+  cimpc::io::write_file_atomically((dir / "summary.json").string(), a.summary.dump(2) + "\n");
+  cimpc::io::write_file_atomically((dir / "table.md").string(), a.table_md);
+  cimpc::io::write_file_atomically((dir / "table.csv").string(), a.table_csv);
 }
 
 cimpc::sim::ControllerKind controller_kind(const std::string& name) { return cimpc::sim::parse_controller(name); }
@@ -247,7 +247,7 @@ int run_experiments(RunConfig c) {
                         {"solve_ms_p50", round_to(run.summary.controller_ms_p50, 3)},
                         {"solve_ms_p99", round_to(run.summary.controller_ms_p99, 3)}};
       if (protocol->series_csv && key.index == 0) {
-        ex::write_text_atomically((dir / "series" / (key.row + "_" + key.controller + ".csv")).string(),
+        cimpc::io::write_file_atomically((dir / "series" / (key.row + "_" + key.controller + ".csv")).string(),
                                   protocol->series_csv(*row, setup, run));
       }
       return out;
@@ -266,7 +266,7 @@ int run_experiments(RunConfig c) {
     write_results(dir, *protocol, controllers, records, settings, hash, commit, c.shard_text);
     char host[256] = "unknown";
     ::gethostname(host, sizeof(host) - 1);
-    ex::write_text_atomically(
+    cimpc::io::write_file_atomically(
         (dir / "run.json").string(),
         Json{{"commit", commit}, {"host", host}, {"hardware_threads", std::thread::hardware_concurrency()},
              {"jobs", c.jobs}, {"shard", c.shard_text.empty() ? "1/1" : c.shard_text}, {"trials", records.size()},

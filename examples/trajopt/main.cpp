@@ -27,17 +27,21 @@ int main(int argc, char** argv) {
   app.add_option("problem", problem_file, "problem YAML file")->required();
   app.add_option("--out,-o", out_dir, "output folder (created if missing)")->required();
   app.add_option("--max-iterations", max_iterations,
-                 "Gauss-Newton iterations, >= 0 (default: the file's solver.max_iterations)")
-      ->check(CLI::NonNegativeNumber);
+                 "Gauss-Newton iterations, in [0, 100000] (default: the file's solver.max_iterations)");
   app.add_flag("--quiet,-q", quiet, "print nothing but errors and warnings");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    // checked here, not by CLI11, whose range message prints INT_MAX-sized bounds in full
+    if (max_iterations && (*max_iterations < 0 || *max_iterations > 100000))
+      throw cimpc::ConfigError("--max-iterations must be in [0, 100000], got " + std::to_string(*max_iterations));
     cimpc::io::TrajoptConfig config = cimpc::io::load_trajopt_file(problem_file);
     if (max_iterations) config.solver.max_iterations = *max_iterations;
     cimpc::idto::Solution solution;
     cimpc::idto::SolverStats stats;
     cimpc::io::solve_trajopt(config, solution, stats);
+    // an earlier run's report must not sit next to this run's files
+    std::filesystem::remove(out_dir + "/report.html");
     cimpc::io::write_trajopt_output(out_dir, config.model, config.problem.time_step, solution,
                                     stats);
     cimpc::io::ReportOptions report;

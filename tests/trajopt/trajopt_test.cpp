@@ -104,7 +104,11 @@ TEST_CASE("problem files: bad input is named with its line", "[trajopt][yaml]") 
   CHECK_THAT(error_of(pendulum_with("initial_guess: initial", "initial_guess: random")),
              Contains("'initial_guess' has unknown value 'random'"));
   CHECK_THAT(error_of(pendulum_with("  N: 40", "  N: [40")), Contains("YAML syntax error"));
-  CHECK_THAT(error_of(pendulum_with("  N: 40", "  N: 0")), Contains("'problem.N' must be >= 1"));
+  CHECK_THAT(error_of(pendulum_with("  N: 40", "  N: 0")), Contains("'problem.N' must be in [1, 100000], got 0"));
+  CHECK_THAT(error_of(pendulum_with("  N: 40", "  N: 1000000000")),
+             Contains("'problem.N' must be in [1, 100000], got 1000000000 (memory grows with N)"));
+  CHECK_THAT(error_of(pendulum_with("  dt: 0.05", "  dt: 1e300")), Contains("'problem.dt' must be in (0, 10] s, got 1e+300"));
+  CHECK_THAT(error_of(pendulum_with("urdf: pendulum.urdf", "urdf: .")), Contains("is a directory, not a URDF file"));
   CHECK_THAT(error_of(pendulum_with("urdf: pendulum.urdf", "urdf: missing.urdf")),
              Contains("test.yaml:2: 'urdf' cannot be loaded") && Contains("cannot open"));
   CHECK_THAT(error_of(pendulum_with("  trust_region_initial: 0.1", "  trust_region_initial: 1e9")),
@@ -208,7 +212,12 @@ TEST_CASE("pendulum example swings up, output files are written and parse", "[tr
   const std::string dir =
       (std::filesystem::temp_directory_path() / "cimpc_trajopt_test_pendulum").string();
   std::filesystem::remove_all(dir);
+  // an earlier solve with contact left its forces: a solve without contact must remove them
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/contact_forces.csv") << "t,foot_fx\n0,1\n";
   io::write_trajopt_output(dir, s.config.model, s.config.problem.time_step, s.solution, s.stats);
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    CHECK(entry.path().extension() != ".tmp");  // no temporary left behind
   const YAML::Node stats = YAML::LoadFile(dir + "/stats.json");  // JSON is YAML
   CHECK(stats["converged"].as<bool>() == (s.stats.status == idto::ExitStatus::kConverged));
   CHECK(stats["exit_status"].as<std::string>() == idto::to_string(s.stats.status));

@@ -32,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/io/atomic_file.hpp"
 
 namespace cimpc::experiment {
 
@@ -128,25 +129,6 @@ inline std::vector<Json> read_json_lines(const std::string& path, std::string* w
     }
   }
   return out;
-}
-
-/// Writes text through path.tmp and a rename: a reader never sees a half-written file.
-inline void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + path + "'");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw Error("cannot write '" + path + "' (write failed: disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot write '" + path + "': " + ec.message());
 }
 
 /// A progress line on stderr: "label done/total [=====>    ] 2m10s left, 3.2 trials/s". On a
@@ -252,7 +234,7 @@ inline std::vector<Json> run_trials(const std::vector<TrialKey>& trials, const T
   if (!warning.empty()) {
     std::string text;
     for (const auto& [k, r] : done) text += r.dump() + "\n";
-    write_text_atomically(options.trials_path, text);
+    io::write_file_atomically(options.trials_path, text);
   }
   std::ofstream log(options.trials_path, std::ios::app | std::ios::binary);
   if (!log) throw Error("cannot append to '" + options.trials_path + "'");

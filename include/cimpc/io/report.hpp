@@ -44,6 +44,7 @@
 #include "cimpc/algorithm/kinematics.hpp"
 #include "cimpc/contact/environment.hpp"
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/io/atomic_file.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/io/trajopt_output.hpp"
 #include "cimpc/multibody/data.hpp"
@@ -172,30 +173,6 @@ inline std::string fixed(double x, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
   return buf;
-}
-
-/// Writes text to path through path.tmp and a rename, so that a failed write never leaves a
-/// truncated file behind. Throws Error naming the path.
-inline void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + path + "'");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw Error("cannot write '" + path + "' (write failed: disk full or file too large?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw Error("cannot write '" + path + "': " + ec.message());
-  }
 }
 
 inline std::string read_bundle(const ReportOptions& options) {
@@ -546,7 +523,7 @@ inline nlohmann::json walk_report_json(const Model& model, const sim::Scenario& 
 inline void write_walk_report_html(const std::string& path, const Model& model, const sim::Scenario& scenario,
                                    const sim::RunResult& run, const ReportOptions& options = {}) {
   const nlohmann::json report = walk_report_json(model, scenario, run, options);
-  internal::report::write_file_atomically(path, make_report_html(report, options));
+  io::write_file_atomically(path, make_report_html(report, options));
 }
 
 /// The report data of a solved trajectory: the knots as replay frames (t_k = k dt) and the
@@ -643,7 +620,7 @@ inline void write_trajopt_report_html(const std::string& path, const Model& mode
                                       double time_step, const idto::Solution& solution,
                                       const idto::SolverStats& stats, const ReportOptions& options = {}) {
   const nlohmann::json report = trajopt_report_json(model, environment, time_step, solution, stats, options);
-  internal::report::write_file_atomically(path, make_report_html(report, options));
+  io::write_file_atomically(path, make_report_html(report, options));
 }
 
 }  // namespace cimpc::io

@@ -3,13 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <system_error>
 #include <vector>
 
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
+#include "cimpc/io/atomic_file.hpp"
 #include "cimpc/multibody/model.hpp"
 
 /// Writes a trajectory-optimization result into a folder (part of the cimpc::io target):
@@ -60,20 +62,9 @@ inline std::string number(double x) {
 
 inline std::string json_number(double x) { return std::isfinite(x) ? number(x) : "null"; }
 
-inline std::ofstream open(const std::filesystem::path& path) {
-  std::ofstream out(path);
-  if (!out) throw Error(path.string() + ": cannot open for writing");
-  return out;
-}
-
-inline void close(std::ofstream& out, const std::filesystem::path& path) {
-  out.close();
-  if (!out) throw Error(path.string() + ": write failed");
-}
-
-inline void write_csv(const std::filesystem::path& path, const std::vector<std::string>& header,
-                      const std::vector<Eigen::VectorXd>& rows, double dt) {
-  std::ofstream out = open(path);
+inline std::string csv_text(const std::vector<std::string>& header, const std::vector<Eigen::VectorXd>& rows,
+                            double dt) {
+  std::ostringstream out;
   out << "t";
   for (const auto& name : header) out << "," << name;
   out << "\n";
@@ -82,7 +73,7 @@ inline void write_csv(const std::filesystem::path& path, const std::vector<std::
     for (Eigen::Index i = 0; i < rows[t].size(); ++i) out << "," << number(rows[t][i]);
     out << "\n";
   }
-  close(out, path);
+  return out.str();
 }
 
 }  // namespace cimpc::internal::trajopt_output
@@ -99,9 +90,11 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
   std::filesystem::create_directories(folder, error);
   if (error) throw Error(dir + ": cannot create the output folder (" + error.message() + ")");
 
-  out::write_csv(folder / "q.csv", coordinate_names(model, true), solution.q, time_step);
-  out::write_csv(folder / "v.csv", coordinate_names(model, false), solution.v, time_step);
-  out::write_csv(folder / "tau.csv", coordinate_names(model, false), solution.tau, time_step);
+  // every file's text first; then all of them written whole, or none (docs/reliability.md)
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back("q.csv", out::csv_text(coordinate_names(model, true), solution.q, time_step));
+  files.emplace_back("v.csv", out::csv_text(coordinate_names(model, false), solution.v, time_step));
+  files.emplace_back("tau.csv", out::csv_text(coordinate_names(model, false), solution.tau, time_step));
   if (!solution.contact_forces.empty() && !model.contact_spheres.empty()) {
     std::vector<std::string> header;
     for (const auto& sphere : model.contact_spheres) {
@@ -113,11 +106,10 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
       for (std::size_t s = 0; s < knot.size(); ++s) row.segment<3>(3 * s) = knot[s];
       rows.push_back(row);
     }
-    out::write_csv(folder / "contact_forces.csv", header, rows, time_step);
+    files.emplace_back("contact_forces.csv", out::csv_text(header, rows, time_step));
   }
 
-  const std::filesystem::path json_path = folder / "stats.json";
-  std::ofstream json = out::open(json_path);
+  std::ostringstream json;
   const auto n = out::json_number;
   json << "{\n"
        << "  \"converged\": " << (stats.status == idto::ExitStatus::kConverged ? "true" : "false")
@@ -151,7 +143,23 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
          << ", \"total\": " << n(it.time_total_ms) << "}}";
   }
   json << (stats.iterations.empty() ? "]\n" : "\n  ]\n") << "}\n";
-  out::close(json, json_path);
+  files.emplace_back("stats.json", json.str());
+
+  // an earlier solve's files go first (a problem without contact leaves no contact_forces.csv
+  // of another), then each is written whole; on a failure the ones written are removed
+  for (const char* name : {"q.csv", "v.csv", "tau.csv", "contact_forces.csv", "stats.json"}) {
+    std::filesystem::remove(folder / name, error);
+    if (error) throw Error((folder / name).string() + ": cannot remove the earlier output (" + error.message() + ")");
+  }
+  std::size_t written = 0;
+  try {
+    for (; written < files.size(); ++written)
+      write_file_atomically((folder / files[written].first).string(), files[written].second);
+  } catch (...) {
+    std::error_code ignored;
+    for (std::size_t i = 0; i < written; ++i) std::filesystem::remove(folder / files[i].first, ignored);
+    throw;
+  }
 }
 
 }  // namespace cimpc::io

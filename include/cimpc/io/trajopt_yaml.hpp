@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -139,10 +140,16 @@ inline void read_solver(const YamlMap& m, idto::SolverParameters& s) {
 }
 
 inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefinition& p) {
+  // the optimizer keeps O(N nv^2) numbers (about 40 kB per knot at nv = 24): 1e5 knots is a few GB
   p.num_steps = m.get<int>("N");
-  if (p.num_steps < 1) m.fail("N", "must be >= 1");
+  if (p.num_steps < 1 || p.num_steps > 100000)
+    m.fail("N", "must be in [1, 100000], got " + std::to_string(p.num_steps) + " (memory grows with N)");
   p.time_step = m.get<double>("dt");
-  if (p.time_step <= 0.0) m.fail("dt", "must be > 0");
+  if (!(p.time_step > 0.0 && p.time_step <= 10.0)) {
+    std::ostringstream msg;
+    msg << "must be in (0, 10] s, got " << p.time_step;
+    m.fail("dt", msg.str());
+  }
   p.q_init = read_configuration(model, m.at("q_init"));
   p.v_init = m.has("v_init") ? m.get_vector("v_init", model.nv) : Eigen::VectorXd::Zero(model.nv);
 

@@ -77,7 +77,7 @@ inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, con
 /// Writes summary.json (through a temporary file and a rename). Throws Error naming the path.
 inline void write_walk_summary_json(const std::string& path, const std::string& scenario,
                                     const std::string& controller, const sim::RunSummary& s) {
-  internal::report::write_file_atomically(path, walk_summary_json(scenario, controller, s).dump(2) + "\n");
+  io::write_file_atomically(path, walk_summary_json(scenario, controller, s).dump(2) + "\n");
 }
 
 /// CSV log with a named header row: time, q, v, tau (applied), commands and the commanded
@@ -114,7 +114,7 @@ inline void write_walk_log_csv(const std::string& path, const Model& model, cons
       out << ',' << (s < row.contact_normal_force.size() ? row.contact_normal_force[s] : 0.0);
     out << ',' << row.controller_ms << '\n';
   }
-  internal::report::write_file_atomically(path, out.str());
+  io::write_file_atomically(path, out.str());
 }
 
 }  // namespace cimpc::io
