@@ -244,6 +244,34 @@ TEST_CASE("urdf: a floating joint under a world-welded root", "[urdf]") {
   check_error(ground, {"bad.urdf:7:", "joint 'float'", "floating joint inside the tree"});
 }
 
+TEST_CASE("urdf: a chain of 30 000 fixed links loads (no recursion on the call stack)", "[urdf]") {
+  // 3.2 MB of URDF: the recursive builder overflowed the stack (exit 139) here
+  constexpr int kLinks = 30000;
+  std::string body = "<link name=\"l0\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/>"
+                     "</inertial></link>\n";
+  for (int i = 1; i < kLinks; ++i) {
+    body += "<link name=\"l" + std::to_string(i) + "\"/>\n";
+    body += "<joint name=\"j" + std::to_string(i) + "\" type=\"fixed\"><origin xyz=\"0 0 0.001\"/><parent link=\"l" +
+            std::to_string(i - 1) + "\"/><child link=\"l" + std::to_string(i) + "\"/></joint>\n";
+  }
+  const Model model = load_urdf_string(robot(body));
+  CHECK(model.nbodies == 2);  // world and the floating root; every other link merged into it
+  CHECK(static_cast<int>(model.frames.size()) >= kLinks);
+  const int last = model.frame_id("l" + std::to_string(kLinks - 1));
+  CHECK(model.frames[last].X_BF.p.z() == Approx(0.001 * (kLinks - 1)));
+}
+
+TEST_CASE("urdf: an axis with huge entries is normalized, not zeroed", "[urdf]") {
+  // |(0, 1e200, 0)| overflows to inf: the axis became (0, 0, 0) and the joint carried no load
+  const Model model = load_urdf_string(robot(std::string(kLinkA) + kLinkB +
+                                             "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/>"
+                                             "<child link=\"b\"/><axis xyz=\"0 1e200 0\"/></joint>\n"));
+  CHECK(model.axis[2] == Vec3::UnitY());
+  CHECK_NOTHROW(load_urdf_string(robot(std::string(kLinkA) + kLinkB +
+                                       "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/>"
+                                       "<child link=\"b\"/><axis xyz=\"1e300 -1e300 0\"/></joint>\n")));
+}
+
 TEST_CASE("urdf: load_urdf names an unreadable file", "[urdf][errors]") {
   CHECK_THROWS_AS(cimpc::io::load_urdf("/nonexistent/robot.urdf"), cimpc::ParseError);
   CHECK_THROWS_WITH(cimpc::io::load_urdf("/nonexistent/robot.urdf"),

@@ -382,7 +382,10 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
       joint.axis = read_vector3(rep, axis, "xyz", Vector3<double>::UnitX(), where + " <axis>");
       const bool needs_axis = joint.kind == Kind::kRevolute || joint.kind == Kind::kContinuous ||
                               joint.kind == Kind::kPrismatic;
-      if (needs_axis && !(joint.axis.norm() > 1e-12))
+      // scaled by its largest entry first: |(0, 1e200, 0)| overflows, and axis / inf is zero
+      const double largest = joint.axis.cwiseAbs().maxCoeff();
+      if (largest > 0) joint.axis /= largest;
+      if (needs_axis && !(largest > 0 && joint.axis.norm() > 1e-12))
         rep.fail(axis->GetLineNum(), where + " <axis>", "zero axis");
     }
     joint.limits = read_limits(rep, el, joint.kind, where);
@@ -509,10 +512,26 @@ class Builder {
     }
   }
 
-  // link l is rigidly attached to body b at X_BL; attach its child joints in file order
-  void visit(int l, int body, const Transform& X_BL) {
-    for (int j : doc_.links[l].child_joints) {
-      const Joint& joint = doc_.joints[j];
+  // Link l is rigidly attached to body b at X_BL; attach its child joints in file order, depth
+  // first. An explicit stack instead of recursion: a chain of 30 000 links overflowed the call
+  // stack (docs/reliability.md); the order of bodies is the recursive pre-order all the same.
+  struct Visit {
+    int link, body;
+    Transform X_BL;
+    std::size_t next_joint = 0;
+  };
+  void visit(int root_link, int root_body, const Transform& X_root) {
+    std::vector<Visit> stack{Visit{root_link, root_body, X_root}};
+    while (!stack.empty()) {
+      Visit& top = stack.back();
+      const std::vector<int>& joints = doc_.links[top.link].child_joints;
+      if (top.next_joint == joints.size()) {
+        stack.pop_back();
+        continue;
+      }
+      const Joint& joint = doc_.joints[joints[top.next_joint++]];
+      const int body = top.body;
+      const Transform X_BL = top.X_BL;  // copies: the push below may move the stack
       const Link& child = doc_.links[joint.child];
       const std::string where = "joint " + quote_name(joint.name);
       // joint frame (= child link frame at q = 0) in the body frame
@@ -525,7 +544,7 @@ class Builder {
             model_.add_frame(child.name, body, X_BJ);
           });
           add_collisions(child, body, X_BJ);
-          visit(joint.child, body, X_BJ);
+          stack.push_back(Visit{joint.child, body, X_BJ});
           break;
         }
         case Kind::kRevolute:
@@ -539,7 +558,7 @@ class Builder {
                                 joint.limits);
           });
           add_collisions(child, b, Transform());
-          visit(joint.child, b, Transform());
+          stack.push_back(Visit{joint.child, b, Transform()});
           break;
         }
         case Kind::kFloating: {
@@ -556,7 +575,7 @@ class Builder {
                                 joint.name, child.name, child.inertia, joint.limits);
           });
           add_collisions(child, b, Transform());
-          visit(joint.child, b, Transform());
+          stack.push_back(Visit{joint.child, b, Transform()});
           break;
         }
         case Kind::kPlanar:
