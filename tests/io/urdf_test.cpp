@@ -2,6 +2,8 @@
 // kinds, options, contact geometry, and every malformed-input case with its ParseError message.
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
@@ -9,6 +11,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "cimpc/io/csv.hpp"
+#include "cimpc/io/trajopt_output.hpp"
 #include "cimpc/io/urdf.hpp"
 
 namespace {
@@ -318,6 +322,9 @@ TEST_CASE("urdf: malformed tree", "[urdf][errors]") {
 
 TEST_CASE("urdf: malformed joints", "[urdf][errors]") {
   const std::string ab = std::string(kLinkA) + kLinkB;
+  check_error(robot(ab + "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
+                         "<mimic joint=\"k\" multiplier=\"2\"/></joint>\n"),
+              {"joint 'j' <mimic>", "mimic joints are not supported"});
   check_error(robot(ab + "<joint name=\"j\" type=\"ball\"><parent link=\"a\"/>"
                          "<child link=\"b\"/></joint>\n"),
               {"bad.urdf:4:", "joint 'j'", "unknown joint type 'ball'"});
@@ -398,4 +405,34 @@ TEST_CASE("urdf: malformed inertials and geometry", "[urdf][errors]") {
   CHECK_NOTHROW(load_urdf_string(link_with(inertial("0", "ixx=\"0\""))));
   CHECK_NOTHROW(load_urdf_string(link_with(inertial("1", "ixx=\"0\""))));
   CHECK_NOTHROW(load_urdf_string(link_with(inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"2\""))));
+}
+
+TEST_CASE("urdf: joint names with commas, quotes or line breaks stay one CSV column", "[urdf][csv]") {
+  CHECK(cimpc::io::csv_field("hip") == "hip");
+  CHECK(cimpc::io::csv_field("q_a,b") == "\"q_a,b\"");
+  CHECK(cimpc::io::csv_field("say \"hi\"") == "\"say \"\"hi\"\"\"");
+  CHECK(cimpc::io::csv_field("two\nlines") == "\"two\nlines\"");
+  // a joint named "knee, left" through the trajectory writer's header: 1 + nq fields
+  const Model model = load_urdf_string(robot(std::string(kLinkA) + kLinkB +
+                                             "<joint name=\"knee, left\" type=\"revolute\"><parent link=\"a\"/>"
+                                             "<child link=\"b\"/></joint>\n"));
+  cimpc::idto::Solution solution;
+  solution.q = {cimpc::neutral(model), cimpc::neutral(model)};
+  solution.v = solution.tau = {Eigen::VectorXd::Zero(model.nv), Eigen::VectorXd::Zero(model.nv)};
+  const std::string dir = (std::filesystem::temp_directory_path() / "cimpc_urdf_csv_test").string();
+  std::filesystem::remove_all(dir);
+  cimpc::io::write_trajopt_output(dir, model, 0.1, solution, cimpc::idto::SolverStats());
+  std::ifstream q_csv(dir + "/q.csv");
+  std::string header;
+  std::getline(q_csv, header);
+  // fields outside quotes: t, the 7 free-joint coordinates, the joint
+  int fields = 1;
+  bool quoted = false;
+  for (char c : header) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) ++fields;
+  }
+  CHECK(fields == 1 + model.nq);
+  CHECK(header.substr(header.rfind(",\"") + 1) == "\"knee, left\"");
+  std::filesystem::remove_all(dir);
 }

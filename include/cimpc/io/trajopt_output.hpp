@@ -12,6 +12,7 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/io/atomic_file.hpp"
+#include "cimpc/io/csv.hpp"
 #include "cimpc/multibody/model.hpp"
 
 /// Writes a trajectory-optimization result into a folder (part of the cimpc::io target):
@@ -66,7 +67,7 @@ inline std::string csv_text(const std::vector<std::string>& header, const std::v
                             double dt) {
   std::ostringstream out;
   out << "t";
-  for (const auto& name : header) out << "," << name;
+  for (const auto& name : header) out << "," << ::cimpc::io::csv_field(name);
   out << "\n";
   for (std::size_t t = 0; t < rows.size(); ++t) {
     out << number(static_cast<double>(t) * dt);

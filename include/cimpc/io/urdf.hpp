@@ -375,6 +375,11 @@ inline Document parse_document(const Reporter& rep, const std::string& xml) {
     joint.name = name;
     joint.line = el->GetLineNum();
     joint.kind = parse_kind(rep, el, where);
+    // a mimic joint loaded as an independent one would move on its own: refuse, do not guess
+    if (const tinyxml2::XMLElement* mimic = el->FirstChildElement("mimic"))
+      rep.fail(mimic->GetLineNum(), where + " <mimic>",
+               "mimic joints are not supported (the joint would move independently); remove "
+               "<mimic> to load it as an independent joint");
     joint.parent = read_link_ref(rep, el, "parent", link_index, where);
     joint.child = read_link_ref(rep, el, "child", link_index, where);
     joint.X_PJ = read_origin(rep, el, where);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/io/csv.hpp"
 #include "cimpc/io/report.hpp"
 #include "cimpc/multibody/model.hpp"
 #include "cimpc/sim/closed_loop.hpp"
@@ -95,12 +96,13 @@ inline void write_walk_log_csv(const std::string& path, const Model& model, cons
     for (int i = 0; i < 7; ++i) q_names[static_cast<std::size_t>(i)] = "base_" + q_names[static_cast<std::size_t>(i)].substr(prefix);
     for (int i = 0; i < 6; ++i) v_names[static_cast<std::size_t>(i)] = "base_" + v_names[static_cast<std::size_t>(i)].substr(prefix);
   }
-  for (const auto& n : q_names) out << ",q_" << n;
-  for (const auto& n : v_names) out << ",v_" << n;
-  for (const auto& n : v_names) out << ",tau_" << n;
+  for (const auto& n : q_names) out << ',' << csv_field("q_" + n);
+  for (const auto& n : v_names) out << ',' << csv_field("v_" + n);
+  for (const auto& n : v_names) out << ',' << csv_field("tau_" + n);
   out << ",cmd_vx,cmd_vy,cmd_wz,cmd_z0,heading";
-  for (const auto& name : run.sphere_names) out << ",f_" << name << "_x,f_" << name << "_y,f_" << name << "_z";
-  for (const auto& name : run.sphere_names) out << ",fn_" << name;
+  for (const auto& name : run.sphere_names)
+    for (const char* axis : {"_x", "_y", "_z"}) out << ',' << csv_field("f_" + name + axis);
+  for (const auto& name : run.sphere_names) out << ',' << csv_field("fn_" + name);
   out << ",controller_ms\n";
   for (const auto& row : run.log) {
     out << row.t;
