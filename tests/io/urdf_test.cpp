@@ -285,6 +285,8 @@ TEST_CASE("urdf: load_urdf names an unreadable file", "[urdf][errors]") {
 TEST_CASE("urdf: malformed XML and document structure", "[urdf][errors]") {
   check_error("<robot>\n<link name=\"a\">\n</robot>\n", {"bad.urdf:", "XML syntax error"});
   check_error("<model/>", {"bad.urdf:1:", "no <robot>"});
+  check_error("", {"bad.urdf: the document is empty"});
+  check_error(" \n\t\n", {"the document is empty"});
   check_error(robot(""), {"no <link>"});
   check_error(robot("<link/>"), {"<link>", "missing name"});
   check_error(robot(std::string(kLinkA) + kLinkA), {"bad.urdf:3:", "link 'a'", "duplicate"});

@@ -86,6 +86,21 @@ TEST_CASE("yaml helpers: typed getters and file:line errors", "[trajopt][yaml]")
   CHECK_THROWS_WITH(io::load_yaml_string("a: 1\na: 2\n", "d.yaml").as_map({"a"}),
                     "d.yaml:2: duplicate key 'a' at the top level");
   CHECK_THROWS_AS(io::load_yaml_file(kExamples + "no_such_file.yaml"), ConfigError);
+  CHECK_THROWS_WITH(io::load_yaml_file(kExamples), Contains("is a directory, not a YAML file"));
+  // a huge value is quoted as an excerpt with its length, not whole
+  const std::string huge(200000, '9');
+  const io::YamlNode big = io::load_yaml_string("n: " + huge + "\ns: " + std::string(200000, 'x') + "\n", "b.yaml");
+  const io::YamlMap b = big.as_map({"n", "s"});
+  try {
+    b.get<int>("n");
+    FAIL("no error");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()).size() < 200);
+    CHECK_THAT(e.what(), Contains("(200000 characters)"));
+  }
+  CHECK_THROWS_WITH(b.get_enum<int>("s", {{"a", 1}}), Contains("... (200000 characters)"));
+  CHECK_THROWS_WITH(io::load_yaml_string(std::string(1000, 'k') + ": 1\n", "k.yaml").as_map({"a"}),
+                    Contains("(1000 characters)"));
 }
 
 TEST_CASE("problem files: bad input is named with its line", "[trajopt][yaml]") {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -34,5 +35,12 @@ class NumericalError : public Error {
  public:
   explicit NumericalError(const std::string& what) : Error(what) {}
 };
+
+/// Input text as an error message quotes it: whole when short, otherwise its first `limit`
+/// characters and its length, so that a 10 MB value does not become a 10 MB message.
+inline std::string excerpt(const std::string& text, std::size_t limit = 80) {
+  if (text.size() <= limit) return text;
+  return text.substr(0, limit) + "... (" + std::to_string(text.size()) + " characters)";
+}
 
 }  // namespace cimpc

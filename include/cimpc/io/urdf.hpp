@@ -114,7 +114,7 @@ class Reporter {
   std::string source_;
 };
 
-inline std::string quote_name(const std::string& s) { return "'" + s + "'"; }
+inline std::string quote_name(const std::string& s) { return "'" + excerpt(s) + "'"; }
 
 /// Parse exactly `count` finite numbers separated by whitespace; false on any defect.
 inline bool parse_numbers(const char* text, double* out, int count) {
@@ -146,7 +146,7 @@ inline void read_numbers(const Reporter& rep, const tinyxml2::XMLElement* el, co
   }
   if (!parse_numbers(text, out, count)) {
     std::ostringstream reason;
-    reason << "attribute '" << attr << "' = \"" << text << "\" is not "
+    reason << "attribute '" << attr << "' = \"" << excerpt(text) << "\" is not "
            << (count == 1 ? "a finite number" : std::to_string(count) + " finite numbers");
     rep.fail(el->GetLineNum(), where, reason.str());
   }
@@ -271,7 +271,7 @@ inline Kind parse_kind(const Reporter& rep, const tinyxml2::XMLElement* el,
       {"floating", Kind::kFloating},   {"planar", Kind::kPlanar}};
   const auto it = kinds.find(type);
   if (it == kinds.end())
-    rep.fail(el->GetLineNum(), where, std::string("unknown joint type '") + type + "'");
+    rep.fail(el->GetLineNum(), where, std::string("unknown joint type '") + excerpt(type) + "'");
   return it->second;
 }
 
@@ -286,7 +286,7 @@ inline int read_link_ref(const Reporter& rep, const tinyxml2::XMLElement* joint_
   const auto it = link_index.find(name);
   if (it == link_index.end())
     rep.fail(el->GetLineNum(), where + " <" + tag + ">",
-             std::string("unknown link '") + name + "'");
+             std::string("unknown link '") + excerpt(name) + "'");
   return it->second;
 }
 
@@ -333,6 +333,7 @@ struct Document {
 };
 
 inline Document parse_document(const Reporter& rep, const std::string& xml) {
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) rep.fail(0, "", "the document is empty");
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
     rep.fail(doc.ErrorLineNum(), "", std::string("XML syntax error: ") + doc.ErrorStr());

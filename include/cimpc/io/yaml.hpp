@@ -162,14 +162,14 @@ class YamlNode {
       if (value == name) return e;
       expected += (expected.empty() ? "" : ", ") + std::string(name);
     }
-    fail("has unknown value '" + value + "' (expected one of: " + expected + ")");
+    fail("has unknown value '" + excerpt(value) + "' (expected one of: " + expected + ")");
   }
 
   /// "" or ", got a list" etc., for type errors.
   std::string describe_found() const {
     if (node_.IsSequence()) return ", got a list";
     if (node_.IsMap()) return ", got a mapping";
-    if (node_.IsScalar()) return ", got '" + node_.Scalar() + "'";
+    if (node_.IsScalar()) return ", got '" + excerpt(node_.Scalar()) + "'";
     return ", got an empty value";
   }
 
@@ -193,17 +193,17 @@ class YamlNode {
     if (text == ".nan" || text == ".NaN" || text == ".NAN" || text == ".inf" || text == ".Inf" ||
         text == ".INF" || text == "-.inf" || text == "-.Inf" || text == "-.INF" ||
         text == "+.inf" || text == "+.Inf" || text == "+.INF") {
-      fail("is not finite (" + text + ")");
+      fail("is not finite (" + excerpt(text) + ")");
     }
     std::string_view digits = text;
     if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
     double value = 0.0;
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
     if (digits.empty() || error == std::errc::invalid_argument || end != digits.data() + digits.size()) {
-      fail("must be a number, got '" + text + "'");
+      fail("must be a number, got '" + excerpt(text) + "'");
     }
     if (error == std::errc::result_out_of_range || !std::isfinite(value)) {
-      fail("is not finite (" + text + ")");
+      fail("is not finite (" + excerpt(text) + ")");
     }
     return value;
   }
@@ -215,9 +215,9 @@ class YamlNode {
     if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
     int value = 0;
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-    if (error == std::errc::result_out_of_range) fail("is out of the int range (" + text + ")");
+    if (error == std::errc::result_out_of_range) fail("is out of the int range (" + excerpt(text) + ")");
     if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
-      fail("must be an integer, got '" + text + "'");
+      fail("must be an integer, got '" + excerpt(text) + "'");
     }
     return value;
   }
@@ -227,7 +227,7 @@ class YamlNode {
     bool value = false;
     // yaml-cpp's YAML 1.1 spellings: true/false, yes/no, on/off, y/n in three cases
     if (!YAML::convert<bool>::decode(node_, value)) {
-      fail("must be true or false, got '" + node_.Scalar() + "'");
+      fail("must be true or false, got '" + excerpt(node_.Scalar()) + "'");
     }
     return value;
   }
@@ -382,10 +382,10 @@ inline YamlMap YamlNode::as_map(const std::vector<std::string>& allowed_keys) co
     if (!known) {
       std::string expected;
       for (const auto& allowed : allowed_keys) expected += (expected.empty() ? "" : ", ") + allowed;
-      key.throw_error("unknown key '" + name + "' " + where + " (expected one of: " +
+      key.throw_error("unknown key '" + excerpt(name) + "' " + where + " (expected one of: " +
                       (expected.empty() ? std::string("none") : expected) + ")");
     }
-    if (!seen.insert(name).second) key.throw_error("duplicate key '" + name + "' " + where);
+    if (!seen.insert(name).second) key.throw_error("duplicate key '" + excerpt(name) + "' " + where);
   }
   return YamlMap(*this);
 }

@@ -32,7 +32,7 @@ inline ControllerKind parse_controller(const std::string& name) {
   if (name == "hlip") return ControllerKind::kHlip;
   if (name == "proposed") return ControllerKind::kProposed;
   if (name == "mpc") return ControllerKind::kMpc;
-  throw ConfigError("unknown controller '" + name + "' (expected hlip, proposed or mpc)");
+  throw ConfigError("unknown controller '" + excerpt(name) + "' (expected hlip, proposed or mpc)");
 }
 
 /// The CI-MPC set-up of hlip-reference.md §10 (weights of the paper's Table III).

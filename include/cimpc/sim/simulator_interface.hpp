@@ -32,7 +32,7 @@ enum class SimulatorEngine {
 inline SimulatorEngine parse_simulator_engine(const std::string& name) {
   if (name == "builtin") return SimulatorEngine::kBuiltin;
   if (name == "mujoco") return SimulatorEngine::kMujoco;
-  throw ConfigError("unknown simulator '" + name + "' (expected builtin or mujoco)");
+  throw ConfigError("unknown simulator '" + excerpt(name) + "' (expected builtin or mujoco)");
 }
 
 inline const char* simulator_engine_name(SimulatorEngine engine) {
