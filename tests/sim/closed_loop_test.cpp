@@ -375,3 +375,46 @@ TEST_CASE("closed loop: between replans the MPC controller and the metrics do no
   CHECK(tau.head<6>().norm() == 0.0);  // feed-forward on the joints only
   CHECK(tau.tail(18).norm() > 1.0);    // the knees carry the weight
 }
+
+TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop][faults]") {
+  const Model model = achilles();
+  const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
+  // a failed solve at every 10th replan: the last good plan carries the robot through
+  sim::Scenario walk = sim::make_scenario("walk");
+  walk.faults.solve_failure_every = 10;
+  const sim::RunResult failing = sim::run_closed_loop(model, walk, sim::ControllerKind::kProposed, params);
+  INFO(failing.summary.failure);
+  CHECK_FALSE(failing.summary.fell);
+  CHECK(failing.summary.duration_s == Approx(walk.duration));
+  CHECK(failing.summary.distance_m > 4.0);
+  CHECK(failing.summary.solver_failures == static_cast<int>(failing.replans.size()) / 10);
+  CHECK(failing.summary.state_faults == 0);
+
+  // a NaN estimate for 0.1 s and a frozen one for 0.12 s while walking: detected, survived
+  sim::Scenario faulty = sim::make_scenario("walk");
+  faulty.duration = 9.0;
+  faulty.faults.nan_state_start = 6.0;
+  faulty.faults.nan_state_end = 6.1;
+  faulty.faults.stale_state_start = 7.5;
+  faulty.faults.stale_state_end = 7.62;
+  for (const auto kind : {sim::ControllerKind::kProposed, sim::ControllerKind::kHlip}) {
+    const sim::RunResult run = sim::run_closed_loop(model, faulty, kind, params);
+    INFO(run.summary.failure);
+    CHECK_FALSE(run.summary.fell);
+    // NaN: the 5 replans (MPC, 50 Hz) or 100 steps (HLIP) of 0.1 s; stale: the ticks after 50 ms
+    if (kind == sim::ControllerKind::kProposed) {
+      CHECK(run.summary.state_faults >= 5 + 3);
+      CHECK(run.summary.state_faults <= 6 + 4);
+    } else {
+      CHECK(run.summary.state_faults >= 100 + 65);
+      CHECK(run.summary.state_faults <= 101 + 71);
+    }
+    CHECK(run.summary.solver_failures == 0);
+  }
+  // and without faults nothing is counted
+  sim::Scenario stand = sim::make_scenario("stand");
+  stand.duration = 1.0;
+  const sim::RunResult clean = sim::run_closed_loop(model, stand, sim::ControllerKind::kProposed, params);
+  CHECK(clean.summary.solver_failures == 0);
+  CHECK(clean.summary.state_faults == 0);
+}

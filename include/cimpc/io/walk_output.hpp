@@ -46,6 +46,8 @@ inline std::vector<SummaryField> summary_fields(const sim::RunSummary& s) {
       {"solve_ms_max", s.controller_ms_max, 3, "ms"},
       {"real_time_factor", s.real_time_factor, 2, ""},
       {"final_heading_error_deg", s.final_heading_error_deg, 2, "deg"},
+      {"solver_failures", static_cast<double>(s.solver_failures), 0, ""},
+      {"state_faults", static_cast<double>(s.state_faults), 0, ""},
   };
 }
 

@@ -174,6 +174,10 @@ struct RunSummary {
   double real_time_factor = 0;
   bool hand_contact = false;
   double final_heading_error_deg = 0;
+  /// replans whose reference or solve failed or was not finite: the last good plan was kept
+  int solver_failures = 0;
+  /// controller ticks whose state estimate was not finite or older than 50 ms (same handling)
+  int state_faults = 0;
 };
 
 struct RunResult {
@@ -277,6 +281,38 @@ class WalkingController {
 
   /// Gauss-Newton iterations of the last replan (0 when the controller solves nothing).
   virtual int last_iterations() const { return 0; }
+
+  /// The time the next update()'s state estimate was taken [s]; an estimate older than
+  /// kMaxStateAge at update() is stale. Without a call the estimate is taken as current.
+  void set_measurement_time(double t) { measured_at_ = t; }
+  static constexpr double kMaxStateAge = 0.05;  ///< [s]
+
+  /// Replans whose reference or solve failed (a cimpc::Error) or gave non-finite values; the
+  /// controller went on with its last good plan (docs/reliability.md).
+  int solver_failures() const { return solver_failures_; }
+  /// Ticks whose state estimate was non-finite or stale, handled the same way.
+  int state_faults() const { return state_faults_; }
+  /// Every k-th replan fails on purpose (fault injection for tests; 0: never).
+  void inject_solve_failures(int every) { solve_failure_every_ = every; }
+
+ protected:
+  // a usable estimate: finite, and not older than kMaxStateAge
+  bool state_usable(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
+                    const Eigen::VectorXd& v_initial) const {
+    if (measured_at_ && t - *measured_at_ > kMaxStateAge + 1e-9) return false;
+    return q.allFinite() && v.allFinite() && q_initial.allFinite() && v_initial.allFinite();
+  }
+  // counts a replan; true when fault injection makes this one fail
+  bool injected_failure() {
+    ++replans_;
+    return solve_failure_every_ > 0 && replans_ % solve_failure_every_ == 0;
+  }
+
+  int solver_failures_ = 0, state_faults_ = 0;
+
+ private:
+  std::optional<double> measured_at_;
+  int solve_failure_every_ = 0, replans_ = 0;
 };
 
 /// HLIP-only baseline (§12): the reference at every step (WalkerParameters::reference, 3 knots
@@ -285,26 +321,56 @@ class WalkingController {
 class HlipController final : public WalkingController {
  public:
   HlipController(const Model& model, const WalkerParameters& params)
-      : planner_(model, params, params.reference), ref_dt_(params.reference.options.dt) {}
+      : planner_(model, params, params.reference),
+        ref_dt_(params.reference.options.dt),
+        last_q_ref_(model.nq),
+        last_v_ref_(model.nv) {}
 
   using WalkingController::update;
-  /// The joint PD acts on the simulator's clean state; q_initial, v_initial are not used.
-  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& /*q_initial*/,
-              const Eigen::VectorXd& /*v_initial*/, const hlip::HlipCommand& command, double heading,
+  /// The joint PD acts on the simulator's clean state; q_initial, v_initial are not used. A
+  /// failed reference or an unusable estimate keeps the last good joint targets.
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
+              const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading,
               PdTarget& target, Eigen::Ref<Eigen::VectorXd> /*tau*/) override {
-    const hlip::ReferenceTrajectory& ref = planner_.plan(t, q, v, command, heading).reference;
-    const Eigen::VectorXd &q0 = ref.q[0], &q1 = ref.q[1];
-    for (int leg_q : {7, 16}) {
-      target.q_ref.segment<5>(leg_q) = q0.segment<5>(leg_q);
-      target.v_ref.segment<5>(leg_q - 1) = (q1.segment<5>(leg_q) - q0.segment<5>(leg_q)) / ref_dt_;
+    bool planned = false;
+    if (!state_usable(t, q, v, q_initial, v_initial)) {
+      ++state_faults_;
+    } else if (injected_failure()) {
+      ++solver_failures_;
+    } else {
+      try {
+        const hlip::ReferenceTrajectory& ref = planner_.plan(t, q, v, command, heading).reference;
+        const Eigen::VectorXd &q0 = ref.q[0], &q1 = ref.q[1];
+        planned = q0.allFinite() && q1.allFinite();
+        if (planned) {
+          for (int leg_q : {7, 16}) {
+            target.q_ref.segment<5>(leg_q) = q0.segment<5>(leg_q);
+            target.v_ref.segment<5>(leg_q - 1) = (q1.segment<5>(leg_q) - q0.segment<5>(leg_q)) / ref_dt_;
+          }
+          for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
+        } else {
+          ++solver_failures_;
+        }
+      } catch (const Error&) {
+        ++solver_failures_;
+      }
     }
-    for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
+    if (planned) {
+      last_q_ref_ = target.q_ref;
+      last_v_ref_ = target.v_ref;
+      has_target_ = true;
+    } else if (has_target_) {
+      target.q_ref.tail(last_q_ref_.size() - 7) = last_q_ref_.tail(last_q_ref_.size() - 7);
+      target.v_ref.tail(last_v_ref_.size() - 6) = last_v_ref_.tail(last_v_ref_.size() - 6);
+    }
     return true;
   }
 
  private:
   HlipReferencePlanner planner_;
   double ref_dt_;
+  Eigen::VectorXd last_q_ref_, last_v_ref_;  ///< the last good joint targets
+  bool has_target_ = false;
 };
 
 /// CI-MPC (§10): every replan period IDTO tracks the reference from the measured state,
@@ -345,12 +411,18 @@ class MpcController final : public WalkingController {
   bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
               const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading,
               PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) override {
-    const bool replan = t + 1e-9 >= next_replan_;
+    bool replan = t + 1e-9 >= next_replan_;
     if (replan) {
-      const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
-      solve(q_initial, v_initial, ref.reference.q, ref.reference.v, t);
       next_replan_ += mpc_.replan_period;
+      if (!state_usable(t, q, v, q_initial, v_initial)) {
+        ++state_faults_;
+        replan = false;
+      } else if (injected_failure() || !try_replan(t, q, v, q_initial, v_initial, command, heading)) {
+        ++solver_failures_;
+      }
     }
+    // no good plan yet: the targets hold the current pose, with no feed-forward
+    if (!has_plan_) return replan;
     const Model& model = planner_.model();
     idto::interpolate_solution(model, solution_, mpc_.time_step, t - t_solve_, plan_q_, plan_v_,
                                plan_tau_);
@@ -363,8 +435,30 @@ class MpcController final : public WalkingController {
   int last_iterations() const override { return stats_.num_iterations; }
 
  private:
-  /// The first solve builds the optimizer and starts from the reference; later ones start from
-  /// the previous plan at (now - its solve time) + k dt.
+  // One replan: the reference, then the solve into candidate_, kept only when it succeeded and
+  // is finite; otherwise the last good plan stays (shifted in time: it is read at t - t_solve_).
+  bool try_replan(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
+                  const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading) {
+    try {
+      const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
+      solve(q_initial, v_initial, ref.reference.q, ref.reference.v, t);
+    } catch (const Error&) {
+      return false;
+    }
+    const auto finite = [](const std::vector<Eigen::VectorXd>& xs) {
+      for (const Eigen::VectorXd& x : xs)
+        if (!x.allFinite()) return false;
+      return true;
+    };
+    if (!finite(candidate_.q) || !finite(candidate_.v) || !finite(candidate_.tau)) return false;
+    std::swap(solution_, candidate_);
+    t_solve_ = t;
+    has_plan_ = true;
+    return true;
+  }
+
+  /// The first solve builds the optimizer; it starts from the reference until a plan exists,
+  /// then from the last good plan at (now - its solve time) + k dt.
   void solve(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
              const std::vector<Eigen::VectorXd>& q_nom, const std::vector<Eigen::VectorXd>& v_nom,
              double now) {
@@ -387,10 +481,13 @@ class MpcController final : public WalkingController {
       idto::SolverParameters solver = mpc_.solver;
       solver.max_iterations = mpc_.iterations;
       optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, solver);
-      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
     } else {
       optimizer_->set_initial_state(q, v);
       optimizer_->set_nominal(q_nom, v_nom);
+    }
+    if (!has_plan_) {
+      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
+    } else {
       Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
       for (int k = 0; k <= N; ++k) {
         guess[k].resize(model.nq);
@@ -400,15 +497,16 @@ class MpcController final : public WalkingController {
     }
     guess[0] = q;
     optimizer_->set_initial_guess(guess);
-    optimizer_->solve(solution_, stats_);
-    t_solve_ = now;
+    optimizer_->solve(candidate_, stats_);
   }
 
   HlipReferencePlanner planner_;
   Environment environment_;
   MpcParameters mpc_;
   std::unique_ptr<idto::TrajectoryOptimizer> optimizer_;  ///< built at the first solve
-  idto::Solution solution_;
+  idto::Solution solution_;   ///< the last good plan, solved at t_solve_
+  idto::Solution candidate_;  ///< the solve in progress
+  bool has_plan_ = false;
   idto::SolverStats stats_;
   double next_replan_ = 0.0, t_solve_ = 0.0;
   Eigen::VectorXd plan_q_, plan_v_, plan_tau_;  ///< the plan at the current step
@@ -602,8 +700,10 @@ inline LogRow log_row(const SimulatorInterface& simulator, const hlip::HlipComma
 }  // namespace internal
 
 /// Runs a scenario in closed loop: controller -> implicit joint PD in the simulator.
-/// Every error of the simulator or the controller ends the run as a fall, with its message
-/// (hlip-reference.md §13: any early stop counts as a fall).
+/// A fall is the torso going below fall_height or the simulator's numerical failure
+/// (SimulationError), with its cause. The controller's own failures (a failed or non-finite
+/// solve, an unusable state estimate) are counted in the summary and survived with the last
+/// good plan; any other exception is a bug and propagates.
 inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
                                  ControllerKind controller, const WalkerParameters& params,
                                  const std::function<void(double)>& progress = nullptr) {
@@ -647,28 +747,42 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
+  const ControllerFaults& faults = scenario.faults;
+  ctrl->inject_solve_failures(faults.solve_failure_every);
+  double measured_at = 0.0;
   for (int i = 0; i < steps; ++i) {
     const double t = simulator.time();
     const hlip::HlipCommand command = scenario.command_at(t);
     heading += command.wz * dt;
-    try {
+    // the controller's estimate, with the scenario's injected faults: frozen (stale) or NaN
+    if (!(t >= faults.stale_state_start && t < faults.stale_state_end)) {
       measurement.read(simulator, q_meas, v_meas);
-      const auto tic = std::chrono::steady_clock::now();
-      // PD targets hold the current pose unless the controller sets them (buffers reused)
-      target.q_ref = simulator.q();
-      target.v_ref.setZero();
-      scenario.push_force_at(t, tau_applied);
-      // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report
-      const Eigen::VectorXd& q_initial = noise_reaches_mpc ? q_meas : simulator.q();
-      const Eigen::VectorXd& v_initial = noise_reaches_mpc ? v_meas : simulator.v();
-      if (ctrl->update(t, q_meas, v_meas, q_initial, v_initial, command, heading, target, tau_applied)) {
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
-        metrics.add_controller_time(ms);
-        result.replans.push_back(ReplanRecord{t, ms, ctrl->last_iterations()});
-      }
+      measured_at = t;
+    }
+    if (t >= faults.nan_state_start && t < faults.nan_state_end) {
+      q_meas.setConstant(std::numeric_limits<double>::quiet_NaN());
+      v_meas.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    ctrl->set_measurement_time(measured_at);
+    const auto tic = std::chrono::steady_clock::now();
+    // PD targets hold the current pose unless the controller sets them (buffers reused)
+    target.q_ref = simulator.q();
+    target.v_ref.setZero();
+    scenario.push_force_at(t, tau_applied);
+    // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report.
+    // The controllers handle their own failures (they keep their last good plan); whatever
+    // else escapes update() is a bug and leaves this function, it is not a fall.
+    const Eigen::VectorXd& q_initial = noise_reaches_mpc ? q_meas : simulator.q();
+    const Eigen::VectorXd& v_initial = noise_reaches_mpc ? v_meas : simulator.v();
+    if (ctrl->update(t, q_meas, v_meas, q_initial, v_initial, command, heading, target, tau_applied)) {
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
+      metrics.add_controller_time(ms);
+      result.replans.push_back(ReplanRecord{t, ms, ctrl->last_iterations()});
+    }
+    try {
       simulator.step(tau_applied, &target);
-    } catch (const std::exception& e) {
+    } catch (const NumericalError& e) {  // SimulationError: the simulator's numerical failure
       result.summary.fell = true;
       result.summary.failure = e.what();
       break;
@@ -689,6 +803,8 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   RunSummary& s = result.summary;
   s.simulator = simulator_engine_name(params.simulator.engine);
+  s.solver_failures = ctrl->solver_failures();
+  s.state_faults = ctrl->state_faults();
   metrics.summarize(s);
   s.duration_s = simulator.time();
   s.distance_m = (simulator.q().segment<2>(4) - q_start.segment<2>(4)).norm();

@@ -38,6 +38,18 @@ enum class StateNoiseReach {
   kReferenceOnly,
 };
 
+/// Faults injected into the controller, to test that it survives its own failures
+/// (docs/reliability.md#the-controller-survives-its-own-failures). Off by default.
+struct ControllerFaults {
+  /// every k-th replan's solve fails (the 1st, k+1-th, ... are kept); 0: never
+  int solve_failure_every = 0;
+  /// the state estimate the controller gets is NaN over [start, end) [s]
+  double nan_state_start = -1, nan_state_end = -1;
+  /// the state estimate is frozen (not updated) over [start, end) [s]
+  double stale_state_start = -1, stale_state_end = -1;
+};
+
+
 /// One experiment: commands, disturbances, terrain and model errors, all seeded.
 struct Scenario {
   std::string name;
@@ -60,6 +72,7 @@ struct Scenario {
   bool state_noise_on_quaternion = false;
   StateNoiseReach state_noise_reach = StateNoiseReach::kWholeController;
   unsigned seed = 0;
+  ControllerFaults faults;
   /// interval in which velocity tracking is scored (the "hold" phase), [s]
   double hold_start = 0.0, hold_end = 0.0;
 
