@@ -34,6 +34,7 @@ option(CIMPC_NATIVE "Compile our own targets with -march=native" OFF)
 option(CIMPC_UNITY_BUILD_TESTS
   "Compile each test module as one translation unit (its files share their template instances)" ON)
 option(CIMPC_INSTALL "Generate the install rules" ON)
+option(CIMPC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs Clang; scripts/fuzz.sh)" OFF)
 
 if(cimpc_is_top_level)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -186,6 +187,12 @@ if(CIMPC_BUILD_BENCHMARKS)
 endif()
 if(CIMPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(CIMPC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CIMPC_BUILD_FUZZERS needs Clang (libFuzzer); configure with CXX=clang++")
+  endif()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---------------------------------------------------------------------------------------------

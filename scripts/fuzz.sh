@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (Clang, ASan + UBSan, build-fuzz/) and fuzzes each for SECONDS,
+# starting from its seed corpus: the examples the reader is meant for plus
+# tests/fuzz/corpus/<target>/ (where every finding goes as a regression input).
+#
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: urdf yaml walker trajopt environment
+#
+# Exits non-zero on a crash, a hang (-timeout=10 s), a leak or a sanitizer report; libFuzzer
+# then leaves the input as build-fuzz/findings/<target>/crash-* (or timeout-*, leak-*).
+# Runs of every target give a line "fuzz: TARGET: N executions in S s, ...". CI runs 20 s each.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds="${1:-60}"
+shift || true
+targets=("$@")
+[[ ${#targets[@]} -gt 0 ]] || targets=(urdf yaml walker trajopt environment)
+build="${CIMPC_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+# Debian's clang ships libFuzzer and the sanitizer runtimes
+if ! command -v clang++ >/dev/null; then
+  sudo_cmd=()
+  [[ "$(id -u)" -ne 0 ]] && sudo_cmd=(sudo)
+  echo "fuzz.sh: installing clang"
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get -y -q update </dev/null >/dev/null
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get -y -q install --no-install-recommends clang </dev/null >/dev/null
+fi
+CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCIMPC_BUILD_FUZZERS=ON \
+  -DCIMPC_BUILD_TESTS=OFF -DCIMPC_BUILD_BENCHMARKS=OFF -DCIMPC_BUILD_EXAMPLES=OFF -DCIMPC_WITH_MUJOCO=OFF \
+  -DCIMPC_WITH_SUITESPARSE=OFF >/dev/null
+cmake --build "$build" -j "${CIMPC_JOBS:-2}" --target "${targets[@]/#/cimpc_fuzz_}"
+
+seeds() {  # the examples each reader is meant for
+  case "$1" in
+    urdf) echo "$root"/examples/achilles/achilles.urdf "$root"/examples/trajopt/*.urdf ;;
+    yaml|walker) echo "$root"/examples/achilles/*.yaml ;;
+    trajopt) echo "$root"/examples/trajopt/*.yaml ;;
+    environment) ;;
+  esac
+}
+dict() { case "$1" in urdf) echo "$root/tests/fuzz/urdf.dict" ;; *) echo "$root/tests/fuzz/yaml.dict" ;; esac; }
+
+status=0
+for t in "${targets[@]}"; do
+  corpus="$build/corpus/$t" findings="$build/findings/$t"
+  mkdir -p "$corpus" "$findings"
+  # shellcheck disable=SC2046
+  cp $(seeds "$t") "$root/tests/fuzz/corpus/$t/"* "$corpus/" 2>/dev/null || true
+  log="$build/fuzz_$t.log"
+  # -rss_limit_mb: the readers' limits keep memory small; 2 GB means a limit is missing
+  if "$build/tests/fuzz/cimpc_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=65536 -dict="$(dict "$t")" -artifact_prefix="$findings/" -print_final_stats=1 \
+      "$corpus" >"$log" 2>&1; then
+    execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+    cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
+    echo "fuzz: $t: $execs executions in $seconds s, $cov, corpus $(ls "$corpus" | wc -l) inputs, no finding"
+  else
+    echo "fuzz: $t: FINDING (see $log and $findings/)" >&2
+    tail -30 "$log" >&2
+    status=1
+  fi
+done
+exit $status
