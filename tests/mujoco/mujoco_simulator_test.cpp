@@ -183,6 +183,55 @@ TEST_CASE("mujoco simulator: PD on q0 stands 5 s on flat ground carrying the wei
 #endif  // CIMPC_HAS_MUJOCO
 }
 
+TEST_CASE("mujoco simulator: boxes and spheres of the environment touch the robot's spheres",
+          "[mujoco][simulator][optional]") {
+  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+#ifdef CIMPC_HAS_MUJOCO
+  // at q0 in the air, a box face and a ball each 2 mm into one of the two hand spheres
+  const Model& model = achilles_model();
+  VectorXd q = cimpc::test::achilles_q0();
+  q[6] += 1.0;
+  cimpc::Data data(model);
+  cimpc::forward_kinematics(model, data, q);
+  const auto centre = [&](const std::string& name) {
+    for (const auto& sphere : model.contact_spheres)
+      if (sphere.name == name) return std::pair(data.X_WB[sphere.body].act_point(sphere.p_BC), sphere.radius);
+    FAIL("no sphere " << name);
+    return std::pair(Eigen::Vector3d::Zero().eval(), 0.0);
+  };
+  const auto [left, r_left] = centre("left_hand");
+  const auto [right, r_right] = centre("right_hand");
+  Environment env;
+  cimpc::Box wall;  // its -y face 2 mm inside the left hand's sphere, from the +y side
+  wall.half_extents = Eigen::Vector3d(0.3, 0.05, 0.3);
+  wall.p_WO = left + Eigen::Vector3d(0, r_left - 0.002 + 0.05, 0);
+  env.boxes.push_back(wall);
+  cimpc::Sphere ball;  // below the right hand, overlapping 2 mm
+  ball.radius = 0.05;
+  ball.p_WO = right - Eigen::Vector3d(0, 0, r_right + 0.05 - 0.002);
+  env.spheres.push_back(ball);
+  env.validate();
+  sim::MujocoSimulator simulator(model, env, mujoco_parameters());
+  simulator.set_state(q, VectorXd::Zero(model.nv));
+  simulator.step(VectorXd::Zero(model.nv));
+  for (std::size_t s = 0; s < model.contact_spheres.size(); ++s) {
+    const auto& c = simulator.contacts()[s];
+    const std::string& name = model.contact_spheres[s].name;
+    INFO(name);
+    if (name == "left_hand") {
+      CHECK(c.active);
+      CHECK(c.phi == Approx(-0.002).margin(5e-4));
+      CHECK(c.force_W.y() < -1.0);  // pushed away from the wall, along -y
+    } else if (name == "right_hand") {
+      CHECK(c.active);
+      CHECK(c.force_W.z() > 1.0);  // the ball pushes up
+    } else {
+      CHECK_FALSE(c.active);
+    }
+  }
+#endif  // CIMPC_HAS_MUJOCO
+}
+
 TEST_CASE("mujoco simulator: bad settings and inputs are named errors", "[mujoco][simulator][optional]") {
   CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
 #ifdef CIMPC_HAS_MUJOCO
