@@ -7,7 +7,7 @@
 #
 # Exits non-zero on a crash, a hang (-timeout=10 s), a leak or a sanitizer report; libFuzzer
 # then leaves the input as build-fuzz/findings/<target>/crash-* (or timeout-*, leak-*).
-# Runs of every target give a line "fuzz: TARGET: N executions in S s, ...". CI runs 20 s each.
+# Runs of every target give a line "fuzz: TARGET: N executions in S s, ...". CI runs 10 s each.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"

@@ -36,10 +36,13 @@ if [[ "$sanitize" == 1 ]]; then
     -DCIMPC_BUILD_BENCHMARKS=OFF
     -DCIMPC_BUILD_EXAMPLES=OFF
   )
+  # plots tests only Python (tools/plots), which the main job runs: nothing to sanitize
+  ctest_args=(-E '^plots$')
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else
   build_dir="${CIMPC_BUILD_DIR:-build}"
+  ctest_args=()
   config_args=(
     -DCMAKE_BUILD_TYPE=RelWithDebInfo
     # CMake's RelWithDebInfo adds -DNDEBUG; drop it so CIMPC_ASSERT and Eigen's asserts run.
@@ -61,5 +64,5 @@ cmake --build "$build_dir" -j "$jobs"
 built=$SECONDS
 
 echo "test.sh: ctest $build_dir"
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${ctest_args[@]}"
 echo "test.sh: build $((built - start)) s, tests $((SECONDS - built)) s"
