@@ -23,18 +23,6 @@
 
 #include "test_utils/optional.hpp"
 
-namespace {
-
-#ifdef CIMPC_HAS_MUJOCO
-constexpr bool kBuiltWithMujoco = true;
-#else
-constexpr bool kBuiltWithMujoco = false;
-#endif
-constexpr const char* kMujocoMissing =
-    "MuJoCo (built without it: CMake found no MuJoCo; apt-get install libmujoco-dev, then "
-    "reconfigure with CIMPC_WITH_MUJOCO=ON)";
-
-}  // namespace
 
 #ifdef CIMPC_HAS_MUJOCO
 namespace {
@@ -62,7 +50,7 @@ double rel(const MatrixXd& A, const MatrixXd& B) { return cimpc::test::relative_
 #endif  // CIMPC_HAS_MUJOCO
 
 TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[mujoco][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kBuiltWithMujoco, kMujocoMissing);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles();
   const MujocoModel mj = load_mujoco_achilles(model);
@@ -98,7 +86,7 @@ TEST_CASE("mujoco: model import agrees (joints, bodies, masses, spheres)", "[muj
 
 TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states",
           "[mujoco][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kBuiltWithMujoco, kMujocoMissing);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles();
   const MujocoModel mj = load_mujoco_achilles(model);
@@ -199,7 +187,7 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
 }
 
 TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kBuiltWithMujoco, kMujocoMissing);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   // feeding cimpc's v to MuJoCo without the converter must give a large RNEA mismatch
   const Model& model = achilles();

@@ -27,14 +27,6 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 namespace sim = cimpc::sim;
 
-#ifdef CIMPC_HAS_MUJOCO
-constexpr bool kMujocoBuilt = true;
-#else
-constexpr bool kMujocoBuilt = false;
-#endif
-constexpr const char* kNoMujoco =
-    "MuJoCo (built without it: apt-get install libmujoco-dev, then reconfigure)";
-
 const Model& achilles_model() {
   static const Model model = cimpc::io::load_urdf(cimpc::test::achilles_urdf_path());
   return model;
@@ -69,7 +61,7 @@ TEST_CASE("mujoco simulator: without MuJoCo, asking for it is a clear ConfigErro
 
 TEST_CASE("mujoco simulator: the compiled model is cimpc's and MuJoCo's own URDF import's",
           "[mujoco][simulator][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
   sim::MujocoSimulator simulator(model, Environment::flat_ground(), mujoco_parameters());
@@ -117,7 +109,7 @@ TEST_CASE("mujoco simulator: the compiled model is cimpc's and MuJoCo's own URDF
 
 TEST_CASE("mujoco simulator: states round-trip and free fall keeps the COM on a parabola",
           "[mujoco][simulator][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
   sim::MujocoSimulator simulator(model, Environment(), mujoco_parameters());  // nothing to touch
@@ -150,7 +142,7 @@ TEST_CASE("mujoco simulator: states round-trip and free fall keeps the COM on a 
 
 TEST_CASE("mujoco simulator: PD on q0 stands 5 s on flat ground carrying the weight",
           "[mujoco][simulator][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
   const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
@@ -185,7 +177,7 @@ TEST_CASE("mujoco simulator: PD on q0 stands 5 s on flat ground carrying the wei
 
 TEST_CASE("mujoco simulator: boxes and spheres of the environment touch the robot's spheres",
           "[mujoco][simulator][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   // at q0 in the air, a box face and a ball each 2 mm into one of the two hand spheres
   const Model& model = achilles_model();
@@ -233,7 +225,7 @@ TEST_CASE("mujoco simulator: boxes and spheres of the environment touch the robo
 }
 
 TEST_CASE("mujoco simulator: bad settings and inputs are named errors", "[mujoco][simulator][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
   sim::SimulatorParameters p = mujoco_parameters();
@@ -254,7 +246,7 @@ TEST_CASE("mujoco simulator: bad settings and inputs are named errors", "[mujoco
 
 TEST_CASE("mujoco simulator: the proposed controller stands and walks 5 s in MuJoCo",
           "[mujoco][simulator][closed_loop][optional]") {
-  CIMPC_REQUIRE_OPTIONAL(kMujocoBuilt, kNoMujoco);
+  CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
   sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();

@@ -33,6 +33,17 @@ inline bool optional_parts_required() {
   return value != nullptr && std::strcmp(value, "1") == 0;
 }
 
+/// Whether this test executable was built with MuJoCo (CIMPC_HAS_MUJOCO, from cimpc::mujoco),
+/// and what a skipped case says when it was not.
+#ifdef CIMPC_HAS_MUJOCO
+inline constexpr bool kBuiltWithMujoco = true;
+#else
+inline constexpr bool kBuiltWithMujoco = false;
+#endif
+inline constexpr const char* kMujocoMissing =
+    "MuJoCo (built without it: CMake found no MuJoCo; apt-get install libmujoco-dev, then "
+    "reconfigure with CIMPC_WITH_MUJOCO=ON)";
+
 }  // namespace cimpc::test
 
 #define CIMPC_REQUIRE_OPTIONAL(available, what)                                                   \

@@ -417,12 +417,8 @@ class MujocoSimulator final : public SimulatorInterface {
 
   // The contacts of the physics step just taken (MuJoCo found them at its start): forces
   // averaged over the control step, distance and points of the last physics step.
+  // (step() cleared contacts_ before the first physics step)
   void accumulate_contacts(bool last, double weight) {
-    if (last)
-      for (auto& c : contacts_) {
-        c.active = false;
-        c.phi = std::numeric_limits<double>::infinity();
-      }
     for (int i = 0; i < d_->ncon; ++i) {
       const mjContact& con = d_->contact[i];
       int s = sphere_of_geom_[static_cast<std::size_t>(con.geom2)];
