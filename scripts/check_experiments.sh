@@ -39,3 +39,19 @@ for name, figs in figures.items():
             assert (d / f"{f}.{ext}").stat().st_size > 5000, f"{name}/{f}.{ext}"
     print(f"check_experiments: {name} ({simulator}): {len(records)} trials, {len(s['cells'])} cells, tables and figures fine")
 PY
+
+# the tuning seed set draws other pushes than the report set, under its own settings hash
+"$program" --quiet --experiment random_push --trials 2 --controllers proposed --seed-set tuning \
+  --simulator "$simulator" --out "$out/tuning_set" >/dev/null
+/usr/bin/python3 - "$out" <<'PY'
+import json, sys
+from pathlib import Path
+out = Path(sys.argv[1])
+report = {(r["row"], r["trial"]): r for r in map(json.loads, (out / "random_push/trials.jsonl").read_text().splitlines())}
+tuning = [json.loads(l) for l in (out / "tuning_set/random_push/trials.jsonl").read_text().splitlines()]
+assert len(tuning) == 4
+for t in tuning:
+    r = report[(t["row"], t["trial"])]
+    assert t["seed"] != r["seed"] and t["draws"] != r["draws"] and t["settings"] != r["settings"], t
+print("check_experiments: --seed-set tuning draws independently of the report set")
+PY

@@ -127,6 +127,7 @@ struct RunConfig {
   bool quiet = false;
   std::string noise_reach = "reference";
   std::optional<std::string> simulator;  ///< overrides the settings' simulator.engine
+  std::string seed_set = "report";       ///< which draws: report (the docs' tables) or tuning
 };
 
 /// Everything the results depend on besides the trial key: the merged walker settings, the
@@ -140,8 +141,10 @@ Json settings_json(const RunConfig& c, const ProtocolSettings& ps, const Protoco
   }
   Json rows = Json::array();
   for (const Row& r : p.rows) rows.push_back(Json{{"name", r.name}, {"parameters", r.parameters}});
-  return Json{{"walker", walker}, {"config_files", files}, {"urdf_fnv1a64", hex(fnv1a(read_text(c.urdf)))},
-              {"protocol", ps.to_json()}, {"rows", rows}};
+  Json settings{{"walker", walker}, {"config_files", files}, {"urdf_fnv1a64", hex(fnv1a(read_text(c.urdf)))},
+                {"protocol", ps.to_json()}, {"rows", rows}};
+  if (c.seed_set != "report") settings["seed_set"] = c.seed_set;  // the report set keeps its hashes
+  return settings;
 }
 
 std::string settings_hash(const Json& settings) {
@@ -189,6 +192,8 @@ int run_experiments(RunConfig c) {
   const std::vector<Protocol> protocols = make_protocols(ps);
   const ex::Shard shard = c.shard_text.empty() ? ex::Shard{} : ex::parse_shard(c.shard_text);
   if (c.trials && *c.trials < 1) throw cimpc::ConfigError("--trials must be >= 1");
+  if (c.seed_set != "report" && c.seed_set != "tuning")
+    throw cimpc::ConfigError("--seed-set must be report or tuning, got '" + c.seed_set + "'");
 
   std::vector<const Protocol*> selected;
   for (const std::string& name : c.experiments) {
@@ -231,7 +236,7 @@ int run_experiments(RunConfig c) {
       const Row* row = nullptr;
       for (const Row& r : protocol->rows)
         if (r.name == key.row) row = &r;
-      const std::uint64_t seed = trial_seed(key.experiment, key.row, key.index);
+      const std::uint64_t seed = trial_seed(key.experiment, key.row, key.index, c.seed_set);
       std::mt19937_64 rng(seed);
       TrialSetup setup = protocol->setup(*row, key.index, rng);
       const auto tic = std::chrono::steady_clock::now();
@@ -373,6 +378,10 @@ int main(int argc, char** argv) {
   app.add_option("--simulator", c.simulator,
                  std::string("builtin or mujoco (default: the settings' simulator.engine, builtin)") +
                      (cimpc::sim::mujoco_available() ? "" : "; this build has no MuJoCo"));
+  app.add_option("--seed-set", c.seed_set,
+                 "which random draws: report (the tables of docs/experiments.md) or tuning (independent "
+                 "draws to tune on, so the reported trials stay held out)")
+      ->capture_default_str();
   app.add_flag("--quiet", c.quiet, "no progress on stderr");
 
   CLI::App* merge_cmd = app.add_subcommand("merge", "unite the outputs of shards into one result");

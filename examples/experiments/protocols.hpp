@@ -83,8 +83,13 @@ inline std::uint64_t fnv1a(const std::string& text) {
   return h;
 }
 
-inline std::uint64_t trial_seed(const std::string& experiment, const std::string& row, int index) {
-  return fnv1a(experiment + "/" + row + "/" + std::to_string(index));
+/// The seed of a trial's draws. Seed set "report" (the default) is what the tables of
+/// docs/experiments.md use; any other set name (e.g. "tuning") prefixes the hashed key, so its
+/// draws are independent of the reported ones: tune on one set, report on the other.
+inline std::uint64_t trial_seed(const std::string& experiment, const std::string& row, int index,
+                                const std::string& seed_set = "report") {
+  const std::string key = experiment + "/" + row + "/" + std::to_string(index);
+  return fnv1a(seed_set == "report" ? key : seed_set + ":" + key);
 }
 
 inline sim::CommandKeyframe keyframe(double t, double vx, double z0, double wz = 0.0) {
