@@ -1,6 +1,8 @@
-# Settings of achilles_walk (all of them): the paper's values (its parameter file, commit 09dd4e3,
-# and hlip-reference.md §10-§12), written for cimpc. `achilles_walk --config FILE` reads a file
-# like this one; absent keys keep these values, unknown keys are errors. Schema: docs/walker.md.
+# Settings of achilles_walk and cimpc-experiments (all of them): cimpc's defaults, the paper's
+# values (its parameter file, commit 09dd4e3) with the changes of docs/walker.md#changelog
+# (marked "cimpc:"), chosen on the experiment runner's tuning draws. paper.yaml next to this file
+# restores the paper's values. `--config FILE` reads a file like this one; absent keys keep
+# these values, unknown keys are errors. Schema: docs/walker.md.
 
 simulator:                  # the physics engine (its own contact model, not the MPC's)
   engine: builtin           # builtin or mujoco (--simulator overrides; docs/simulator.md)
@@ -37,21 +39,22 @@ q_standing: [1.0, 0.0, 0.0031, 0.0, 0.0, 0.0, 0.9501,
 
 mpc:                        # the CI-MPC (IDTO), Table III of the paper
   num_steps: 25             # N
-  time_step: 0.05           # [s] dt
+  time_step: 0.02           # [s] dt (cimpc: paper 0.05; 0.5 s horizon, finer contact timing)
   iterations: 3             # Gauss-Newton iterations per solve
   replan_period: 0.02       # [s] of simulated time: 50 Hz
   # per velocity coordinate: base rotation (3), base position (3), left leg (5), left arm (4),
-  # right leg (5), right arm (4). The paper's 4.0 on the four quaternion entries acts on the
-  # rotation vector as 4 / 4 = 1.0.
-  Qq: [1.0, 1.0, 1.0,  1.0, 1.0, 1.0,
-       0.4, 0.4, 0.4, 0.3, 0.8,  0.1, 0.1, 0.01, 0.01,
-       0.4, 0.4, 0.4, 0.3, 0.8,  0.1, 0.1, 0.01, 0.01]
-  Qv: [0.4, 0.4, 0.4,  0.1, 0.1, 0.1,
-       0.03, 0.03, 0.03, 0.03, 0.08,  0.01, 0.01, 0.001, 0.003,
-       0.03, 0.03, 0.03, 0.03, 0.08,  0.01, 0.01, 0.001, 0.003]
+  # right leg (5), right arm (4). Weights on the rotation vector (the paper's 4.0 on the four
+  # quaternion entries acts on it as 4 / 4 = 1.0). cimpc (paper): base rotation 2.5 (1.0) and
+  # angular velocity 1.0 (0.4); hip yaw 0.2 (0.4); ankle 0.3 (0.8), 0.05 (0.08), R 0.003 (0.0005).
+  Qq: [2.5, 2.5, 2.5,  1.0, 1.0, 1.0,
+       0.2, 0.4, 0.4, 0.3, 0.3,  0.1, 0.1, 0.01, 0.01,
+       0.2, 0.4, 0.4, 0.3, 0.3,  0.1, 0.1, 0.01, 0.01]
+  Qv: [1.0, 1.0, 1.0,  0.1, 0.1, 0.1,
+       0.03, 0.03, 0.03, 0.03, 0.05,  0.01, 0.01, 0.001, 0.003,
+       0.03, 0.03, 0.03, 0.03, 0.05,  0.01, 0.01, 0.001, 0.003]
   R: [100, 100, 100,  100, 100, 100,
-      0.001, 0.001, 0.001, 0.001, 0.0005,  0.005, 0.005, 0.005, 0.005,
-      0.001, 0.001, 0.001, 0.001, 0.0005,  0.005, 0.005, 0.005, 0.005]
+      0.001, 0.001, 0.001, 0.001, 0.003,  0.005, 0.005, 0.005, 0.005,
+      0.001, 0.001, 0.001, 0.001, 0.003,  0.005, 0.005, 0.005, 0.005]
   Qf_q_scaling: 10.0        # terminal weights = scaling x running weights
   Qf_v_scaling: 10.0
   solver:                   # idto::SolverParameters (docs/trajopt.md lists every key)
@@ -61,7 +64,7 @@ mpc:                        # the CI-MPC (IDTO), Table III of the paper
     equality_constraints: false  # base forces are only penalized (R = 100)
     contact:                     # the MPC's smooth compliant contact (§10.4)
       stiffness: 2000            # [N/m]
-      smoothing: 0.008           # [m]
+      smoothing: 0.005           # [m] (cimpc: paper 0.008)
       dissipation_velocity: 0.1  # [m/s]
       friction_coefficient: 0.5
       stiction_velocity: 0.5     # [m/s]
@@ -70,7 +73,7 @@ hlip:                       # reduced-order model and reference generator (HLIP 
   t_ssp: 0.35               # [s] single-support duration (T_DSP = 0)
   lagged_phase: true        # gait clock reads the previous tick's time (as coded, §4.2)
   gravity: 9.81
-  z_apex: 0.08              # [m] swing apex height
+  z_apex: 0.06              # [m] swing apex height (cimpc: paper 0.08)
   z_foot_offset: 0.0        # [m]
   bezier_order: 7           # 5 or 7
   hip_bias: 0.3             # [m] foot-to-foot lateral distance
@@ -84,8 +87,8 @@ hlip:                       # reduced-order model and reference generator (HLIP 
   vx_base_threshold: 0.5    # blend: measured-velocity thresholds
   vy_base_threshold: 0.4
   wz_base_threshold_deg: 20
-  blend_rho1: 5.0           # alpha(phi) = 0.5 tanh(rho1 (phi - rho2)) + 0.5
-  blend_rho2: 0.5
+  blend_rho1: 10.0          # alpha(phi) = 0.5 tanh(rho1 (phi - rho2)) + 0.5 (cimpc: paper 5.0)
+  blend_rho2: 0.3           # (cimpc: paper 0.5)
 
 walker:                     # cimpc's additions to the paper's controller
   plan_turns: true          # footholds and base follow the yaw-rate command

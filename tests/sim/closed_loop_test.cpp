@@ -126,10 +126,9 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
   CHECK_THROWS_WITH(moved.validate(), Catch::Contains("push force is not finite"));
 }
 
-TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults", "[closed_loop][yaml]") {
-  const sim::WalkerParameters file =
-      io::load_walker_parameters(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/walker.yaml");
-  const sim::WalkerParameters code = sim::WalkerParameters::paper_defaults();
+namespace {
+/// Every setting the walker reads, compared one by one (the names say which differs).
+void check_same_settings(const sim::WalkerParameters& file, const sim::WalkerParameters& code) {
   CHECK(file.kp == code.kp);
   CHECK(file.kd == code.kd);
   CHECK((file.q_standing - code.q_standing).norm() < 1e-15);
@@ -150,6 +149,7 @@ TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults
   CHECK(file.mpc.solver.max_iterations == 3);
   CHECK(file.mpc.solver.contact.stiffness == code.mpc.solver.contact.stiffness);
   CHECK(file.mpc.solver.contact.smoothing == code.mpc.solver.contact.smoothing);
+  CHECK(file.mpc.solver.contact.friction_coefficient == code.mpc.solver.contact.friction_coefficient);
   CHECK(file.mpc.solver.contact.stiction_velocity == code.mpc.solver.contact.stiction_velocity);
   const auto& h = file.reference.hlip;
   CHECK(h.hlip.t_ssp == code.reference.hlip.hlip.t_ssp);
@@ -161,32 +161,35 @@ TEST_CASE("closed loop: examples/achilles/walker.yaml holds the paper's defaults
   CHECK(h.command_limits.wz_max == Approx(code.reference.hlip.command_limits.wz_max));
   CHECK(h.command_limits.z0_max == code.reference.hlip.command_limits.z0_max);
   CHECK(file.reference.blend.rho1 == code.reference.blend.rho1);
+  CHECK(file.reference.blend.rho2 == code.reference.blend.rho2);
   CHECK(file.reference.blend.wz_base_threshold == Approx(code.reference.blend.wz_base_threshold));
   CHECK(file.plan_turns == code.plan_turns);
   CHECK(file.heading_gain == code.heading_gain);
 }
+}  // namespace
 
-TEST_CASE("closed loop: tuned.yaml changes only the base velocity weight and the MPC's contact k, mu", "[closed_loop][yaml]") {
+TEST_CASE("closed loop: walker.yaml holds cimpc's defaults, paper.yaml over it the paper's", "[closed_loop][yaml]") {
   const std::string dir = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/";
-  const sim::WalkerParameters tuned =
-      io::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "tuned.yaml"});
-  const sim::WalkerParameters paper = sim::WalkerParameters::paper_defaults();
-  Eigen::VectorXd expected = paper.mpc.Qv;
-  expected[3] = expected[4] = 1.0;
-  CHECK(tuned.mpc.Qv == expected);
-  CHECK(tuned.mpc.Qf_v == 10.0 * expected);
-  CHECK(tuned.mpc.Qq == paper.mpc.Qq);
-  CHECK(tuned.mpc.R == paper.mpc.R);
-  CHECK(tuned.kp == paper.kp);
-  const auto& contact = tuned.mpc.solver.contact;
-  const auto& paper_contact = paper.mpc.solver.contact;
-  CHECK(contact.stiffness == 3500.0);
-  CHECK(contact.friction_coefficient == 0.65);
-  CHECK(contact.smoothing == paper_contact.smoothing);
-  CHECK(contact.dissipation_velocity == paper_contact.dissipation_velocity);
-  CHECK(contact.stiction_velocity == paper_contact.stiction_velocity);
-  CHECK(tuned.reference.hlip.hip_bias == paper.reference.hlip.hip_bias);
-  CHECK(tuned.simulator.friction_coefficient == paper.simulator.friction_coefficient);
+  SECTION("walker.yaml") { check_same_settings(io::load_walker_parameters(dir + "walker.yaml"), sim::WalkerParameters::defaults()); }
+  SECTION("walker.yaml + paper.yaml") {
+    check_same_settings(io::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "paper.yaml"}),
+                        sim::WalkerParameters::paper_defaults());
+  }
+  // the two differ exactly where docs/walker.md#changelog says
+  const sim::WalkerParameters ours = sim::WalkerParameters::defaults(), paper = sim::WalkerParameters::paper_defaults();
+  CHECK(ours.mpc.time_step == 0.02);
+  CHECK(paper.mpc.time_step == 0.05);
+  CHECK(ours.mpc.num_steps == paper.mpc.num_steps);
+  CHECK(ours.kp == paper.kp);
+  CHECK(ours.mpc.solver.contact.stiffness == paper.mpc.solver.contact.stiffness);
+  for (const int leg : {6, 15}) {
+    CHECK(ours.mpc.Qq[leg] == 0.2);      // hip yaw
+    CHECK(ours.mpc.Qq[leg + 4] == 0.3);  // ankle pitch
+    CHECK(ours.mpc.R[leg + 4] == 0.003);
+    CHECK(ours.mpc.Qq.segment<3>(leg + 1) == paper.mpc.Qq.segment<3>(leg + 1));  // hip roll, pitch, knee
+  }
+  CHECK(ours.mpc.Qq.segment<3>(3) == paper.mpc.Qq.segment<3>(3));  // base position
+  CHECK(ours.mpc.Qv.segment<3>(3) == paper.mpc.Qv.segment<3>(3));
 }
 
 TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][errors]") {

@@ -12,9 +12,10 @@
 #include "cimpc/io/yaml.hpp"
 #include "cimpc/sim/closed_loop.hpp"
 
-/// The Achilles walker's settings file (examples/achilles/walker.yaml holds every key with the
-/// paper's values). Every block and key is optional: what is absent keeps the value of
-/// sim::WalkerParameters::paper_defaults(); unknown keys are errors naming the key. Schema in
+/// The Achilles walker's settings file (examples/achilles/walker.yaml holds every key with
+/// cimpc's defaults; examples/achilles/paper.yaml is the overlay of the paper's values). Every
+/// block and key is optional: what is absent keeps the value of
+/// sim::WalkerParameters::defaults(); unknown keys are errors naming the key. Schema in
 /// docs/walker.md.
 
 namespace cimpc::internal::walker_yaml {
@@ -195,11 +196,11 @@ inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
 
 namespace cimpc::io {
 
-/// Reads a walker settings document over `p` (the paper's defaults unless given): files are
-/// overlays, each changes only the keys it names.
+/// Reads a walker settings document over `p` (cimpc's defaults, WalkerParameters::defaults(),
+/// unless given): files are overlays, each changes only the keys it names.
 /// @throws cimpc::YamlError naming file, line and key
 inline sim::WalkerParameters read_walker_parameters(
-    const YamlNode& root, sim::WalkerParameters p = sim::WalkerParameters::paper_defaults()) {
+    const YamlNode& root, sim::WalkerParameters p = sim::WalkerParameters::defaults()) {
   using namespace cimpc::internal::walker_yaml;
   const YamlMap top = root.as_map({"simulator", "pd", "q_standing", "mpc", "hlip", "walker"});
   if (auto n = top.find("simulator")) {
@@ -244,10 +245,10 @@ inline sim::WalkerParameters load_walker_parameters(const std::string& path) {
   return read_walker_parameters(load_yaml_file(path));
 }
 
-/// The files in order, each an overlay on the previous result (the first on the paper's
+/// The files in order, each an overlay on the previous result (the first on cimpc's
 /// defaults).
 inline sim::WalkerParameters load_walker_parameters(const std::vector<std::string>& paths) {
-  sim::WalkerParameters p = sim::WalkerParameters::paper_defaults();
+  sim::WalkerParameters p = sim::WalkerParameters::defaults();
   for (const std::string& path : paths) p = read_walker_parameters(load_yaml_file(path), p);
   return p;
 }

@@ -137,6 +137,33 @@ struct WalkerParameters {
     p.reference.options.alpha_override = 1.0;
     return p;
   }
+
+  /// cimpc's defaults, the values of examples/achilles/walker.yaml: the paper's with the
+  /// changes of docs/walker.md#changelog, chosen on the tuning draws of the experiment runner
+  /// (docs/experiments.md#tuning). examples/achilles/paper.yaml restores the paper's values.
+  static WalkerParameters defaults() {
+    WalkerParameters p = paper_defaults();
+    MpcParameters& m = p.mpc;
+    // knots 0.02 s apart (0.5 s horizon): a recovery step's contact timing is resolved
+    m.time_step = 0.02;
+    m.Qq.head<3>().setConstant(2.5);  // base orientation (rotation vector): an upright torso
+    m.Qv.head<3>().setConstant(1.0);  // base angular velocity
+    for (const int leg : {6, 15}) {   // hip yaw and ankle pitch of each leg
+      m.Qq[leg] = 0.2;
+      m.Qq[leg + 4] = 0.3;
+      m.Qv[leg + 4] = 0.05;
+      m.R[leg + 4] = 0.003;
+    }
+    m.Qf_q = m.terminal_q_scaling * m.Qq;
+    m.Qf_v = m.terminal_v_scaling * m.Qv;
+    m.solver.contact.smoothing = 0.005;
+    p.reference.hlip.swing.apex_height = 0.06;  // [m]
+    // alpha = 1/2 tanh(rho1 (phi - rho2)) + 1/2: the HLIP reference from a smaller command
+    // (walking backward at 0.3 m/s starts), still alpha(0) < 0.01 at rest
+    p.reference.blend.rho1 = 10.0;
+    p.reference.blend.rho2 = 0.3;
+    return p;
+  }
 };
 
 /// One row of the log.
