@@ -9,10 +9,11 @@ required=(
   libmujoco-dev catch2 libbenchmark-dev libcli11-dev
 )
 # Optional: a check -> package. Used by the run report (node, npm: its page bundle), its browser
-# test (chromium) and the static figures (Debian's python3 with matplotlib); a failure only warns.
+# test (chromium), the static figures (Debian's python3 with matplotlib) and the tuning program
+# (python3 with Optuna, which brings PyYAML); a failure only warns.
 optional_checks=("command -v chromium" "command -v node" "command -v npm"
-                 "/usr/bin/python3 -c 'import matplotlib'")
-optional_packages=(chromium nodejs npm python3-matplotlib)
+                 "/usr/bin/python3 -c 'import matplotlib'" "/usr/bin/python3 -c 'import optuna, yaml'")
+optional_packages=(chromium nodejs npm python3-matplotlib python3-optuna)  # optuna needs python3-yaml
 # An optional install is attempted once per machine, not on every run.
 optional_stamp="/var/tmp/cimpc-setup-optional-tried"
 # The page bundle of report.html (npm ci of tools/report, skipped when up to date; warns and

@@ -142,3 +142,8 @@ endif()
 # (Debian's python3 with matplotlib missing).
 add_test(NAME plots COMMAND bash "${PROJECT_SOURCE_DIR}/tools/plots/run_tests.sh")
 set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${cimpc_test_timeout})
+
+# The tuning program (tools/tuning/tune.py) and its unittest, with a fake runner; exit 77 is a
+# skip (Debian's python3 with Optuna missing).
+add_test(NAME tuning COMMAND bash "${PROJECT_SOURCE_DIR}/tools/tuning/run_tests.sh")
+set_tests_properties(tuning PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${cimpc_test_timeout})
