@@ -1,11 +1,15 @@
 # Search space of tools/tuning/tune.py for the walker's defaults (docs/experiments.md#tuning).
 # Per candidate: the proposed controller on --seed-set tuning draws. Score: the sum of the
-# suite's mean success rates (pushes standing and walking, terrain and wall), minus 1 for each
-# violated target of docs/walker.md.
+# suite's mean success rates (pushes standing and walking, terrain, wall, the uncertainty
+# table), minus 1 for each violated target of docs/walker.md. About 190 trials, 3 min per
+# candidate with two jobs.
 suite:
   - {experiment: random_push, trials: 30, weight: 1.0}     # R = 175 N and 200 N, standing
   - {experiment: push_schedule, trials: 30, weight: 1.0}   # (50, -50, 0) N for 0.2 s, walking
   - {experiment: scenarios, trials: 10, weight: 1.0}       # terrain, wall, heights, turn, backward
+  # the paper's table, terrain at 0.5 m/s included: left out of the first study, it is where
+  # the defaults chosen without it regressed (docs/experiments.md#results-defaults)
+  - {experiment: uncertainty, trials: 10, weight: 1.0}
 constraints:
   - {experiment: velocity_tracking, row: profile, metric: mean_abs_vx_error_hold, max: 0.05}
   - {experiment: velocity_tracking, row: profile, metric: residual_speed_last_2s, max: 0.02}
@@ -31,3 +35,6 @@ parameters:
   - {name: contact_stiffness, key: mpc.solver.contact.stiffness, low: 1500, high: 4000, log: true}
   - {name: contact_friction, key: mpc.solver.contact.friction_coefficient, low: 0.4, high: 0.7}
   - {name: swing_apex, key: hlip.z_apex, low: 0.05, high: 0.1}
+  # the blend alpha = 1/2 tanh(rho1 (phi - rho2)) + 1/2 (backward walking needs a small rho2)
+  - {name: blend_rho1, key: hlip.blend_rho1, low: 3.0, high: 15.0}
+  - {name: blend_rho2, key: hlip.blend_rho2, low: 0.15, high: 0.6}
