@@ -49,14 +49,6 @@ class TuneError(Exception):
     pass
 
 
-def optuna_available():
-    try:
-        import optuna  # noqa: F401
-        return True
-    except ImportError:
-        return False
-
-
 def fail(message):
     print(f"{PROG}: error: {message}", file=sys.stderr)
     sys.exit(2)
