@@ -111,6 +111,50 @@ TEST_CASE("trust-region ratio and radius updates follow §5.3-§5.4", "[idto][so
   CHECK(grew);
 }
 
+TEST_CASE("a step that raises the merit is never taken, even below round-off", "[idto][solve]") {
+  using idto::internal::trust_step;
+  const double dt = 1e-9;  // round-off level 10 eps / dt^2 = 2220
+  // the old rule took both of these with rho = 1/2: a merit increase of 1000 and of 1e-13
+  CHECK_FALSE(trust_step(-1000.0, 10.0, dt).accepted);
+  CHECK_FALSE(trust_step(-1e-13, 1e-13, dt).accepted);
+  CHECK(trust_step(-1000.0, 10.0, dt).rho == Approx(-100.0));
+  // no change, or a decrease, below round-off: taken, radius kept
+  CHECK(trust_step(0.0, 0.0, dt).accepted);
+  CHECK(trust_step(0.0, 0.0, dt).rho == 0.5);
+  CHECK(trust_step(1e-3, -1e-3, dt).accepted);
+  // above round-off, the ratio decides; a negative predicted decrease takes no increase
+  CHECK(trust_step(3.0, 4.0, 0.05).rho == Approx(0.75));
+  CHECK(trust_step(3.0, 4.0, 0.05).accepted);
+  CHECK_FALSE(trust_step(-3.0, -4.0, 0.05).accepted);
+  CHECK_FALSE(trust_step(-3.0, 4.0, 0.05).accepted);
+}
+
+TEST_CASE("the trust-region iterates never increase the cost", "[idto][solve]") {
+  const Model model = damped_pendulum();
+  for (const double dt : {0.05, 1e-4}) {
+    for (const double radius : {1e-3, 1.0, 1e300}) {
+      idto::SolverParameters params;
+      params.max_iterations = 30;
+      params.trust_region_initial = radius;
+      params.trust_region_max = std::max(radius, 1e5);
+      idto::ProblemDefinition problem = test::pendulum_swing_up(20);
+      problem.time_step = dt;
+      idto::TrajectoryOptimizer opt(model, problem, params);
+      idto::Solution solution;
+      idto::SolverStats stats;
+      opt.solve(solution, stats);
+      INFO("dt " << dt << " radius " << radius);
+      for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
+        const auto& it = stats.iterations[k];
+        const double next = stats.iterations[k + 1].cost;
+        CHECK(next <= it.cost);
+        if (!it.accepted) CHECK(next == it.cost);
+      }
+      CHECK(stats.final_cost <= stats.initial_cost);
+    }
+  }
+}
+
 TEST_CASE("a linear system with quadratic cost has trust ratio 1", "[idto][solve]") {
   // no gravity, no damping: tau is linear in q, so the Gauss-Newton model is exact
   Model model = build_pendulum<double>(1.0, 0.5);

@@ -39,6 +39,27 @@ inline double elapsed_ms(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+/// Trust ratio rho = actual / predicted merit decrease (§5.3) and whether the step is taken.
+/// Both changes below the round-off level of L (10 eps / dt^2): keep the radius (rho = 1/2),
+/// but only for a step that does not increase the merit; otherwise that threshold (2200 at
+/// dt = 1e-9) would let a much worse iterate be accepted and returned. eta = 0, and
+/// actual >= 0 is required also when round-off makes the predicted decrease negative.
+template <typename Scalar>
+struct TrustStep {
+  Scalar rho;
+  bool accepted;
+};
+
+template <typename Scalar>
+TrustStep<Scalar> trust_step(Scalar actual, Scalar predicted, Scalar dt) {
+  using std::abs;
+  const Scalar round_off = Scalar(10) * std::numeric_limits<Scalar>::epsilon() / (dt * dt);
+  const Scalar rho = actual >= Scalar(0) && actual < round_off && abs(predicted) < round_off
+                         ? Scalar(0.5)
+                         : actual / predicted;
+  return {rho, rho > Scalar(0) && actual >= Scalar(0)};
+}
+
 }  // namespace internal
 
 template <typename Scalar>
@@ -681,7 +702,6 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
   using std::abs;
   using std::isfinite;
   const auto solve_start = Clock::now();
-  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
   stats.iterations.clear();
   stats.iterations.reserve(static_cast<std::size_t>(parameters_.max_iterations));
   stats.status = ExitStatus::kMaxIterations;
@@ -770,17 +790,12 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
       calc_values(q_trial_, trial_values_);
       trial_values_.merit = calc_merit(trial_values_);
       const Scalar actual = values_.merit - trial_values_.merit;
-      Scalar rho;
-      const Scalar round_off = Scalar(10) * eps / (dt_ * dt_);
-      if (abs(actual) < round_off && abs(predicted) < round_off) {
-        rho = Scalar(0.5);
-      } else {
-        rho = actual / predicted;
-      }
-      if (!isfinite(trial_values_.cost)) rho = -std::numeric_limits<Scalar>::infinity();
+      internal::TrustStep<Scalar> step = internal::trust_step(actual, predicted, dt_);
+      if (!isfinite(trial_values_.cost)) step = {-std::numeric_limits<Scalar>::infinity(), false};
+      const Scalar rho = step.rho;
       it.trust_ratio = rho;
       it.step_norm = dq_.norm();
-      accepted = rho > Scalar(0);  // eta = 0
+      accepted = step.accepted;
       // radius update §5.4
       if (rho < Scalar(0.25)) {
         radius_ = radius_ / Scalar(4);
