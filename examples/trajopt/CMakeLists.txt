@@ -12,3 +12,8 @@ target_compile_definitions(cimpc-trajopt PRIVATE
 if(COMMAND cimpc_set_warnings)
   cimpc_set_warnings(cimpc-trajopt)
 endif()
+if(CIMPC_BUILD_TESTS)
+  # exit codes 0 / 1 / 2 / 3 and the best iterate written on a solver stop (tests/cli)
+  add_test(NAME trajopt_exit_status
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/cli/trajopt_exit_status.sh" $<TARGET_FILE:cimpc-trajopt>)
+endif()

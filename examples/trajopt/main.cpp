@@ -65,11 +65,22 @@ int main(int argc, char** argv) {
                   stats.max_constraint_violation, stats.solve_time_ms, out_dir.c_str(),
                   with_report ? " (open report.html in a browser)" : "");
     }
-    // a failed solve still writes its best iterate, but the exit code says so
-    const bool ok = stats.status == cimpc::idto::ExitStatus::kConverged ||
-                    stats.status == cimpc::idto::ExitStatus::kMaxIterations;
-    if (!ok) std::cerr << "cimpc-trajopt: solver stopped: " << stats.reason << "\n";
-    return ok ? 0 : 2;
+    // a failed solve still writes its best iterate, but the exit code says so:
+    // 2 = no further decrease found, 3 = a numerical failure (docs/trajopt.md)
+    using cimpc::idto::ExitStatus;
+    switch (stats.status) {
+      case ExitStatus::kConverged:
+      case ExitStatus::kMaxIterations: return 0;
+      case ExitStatus::kLinesearchFailed:
+        std::cerr << "cimpc-trajopt: solver stopped: " << stats.reason << "\n";
+        return 2;
+      case ExitStatus::kFactorizationFailed:
+      case ExitStatus::kNonFinite:
+        std::cerr << "cimpc-trajopt: numerical failure (" << cimpc::idto::to_string(stats.status)
+                  << ") after " << stats.num_iterations << " iterations: " << stats.reason << "\n";
+        return 3;
+    }
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "cimpc-trajopt: error: " << e.what() << "\n";
     return 1;
