@@ -4,14 +4,23 @@
 # tests/fuzz/corpus/<target>/ (where every finding goes as a regression input).
 #
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: urdf yaml walker trajopt environment
+#   bash scripts/fuzz.sh --runs N [TARGET...]       N executions per target instead (a campaign)
 #
 # Exits non-zero on a crash, a hang (-timeout=10 s), a leak or a sanitizer report; libFuzzer
 # then leaves the input as build-fuzz/findings/<target>/crash-* (or timeout-*, leak-*).
 # Runs of every target give a line "fuzz: TARGET: N executions in S s, ...". CI runs 10 s each.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seconds="${1:-60}"
-shift || true
+runs=0
+if [[ "${1:-}" == "--runs" ]]; then
+  runs="${2:?fuzz.sh: --runs needs a count}"
+  [[ "$runs" =~ ^[0-9]+$ && "$runs" -gt 0 ]] || { echo "fuzz.sh: --runs: '$runs' is not a positive integer" >&2; exit 2; }
+  seconds=0
+  shift 2
+else
+  seconds="${1:-60}"
+  shift || true
+fi
 targets=("$@")
 [[ ${#targets[@]} -gt 0 ]] || targets=(urdf yaml walker trajopt environment)
 build="${CIMPC_FUZZ_BUILD_DIR:-$root/build-fuzz}"
@@ -46,12 +55,13 @@ for t in "${targets[@]}"; do
   cp $(seeds "$t") "$root/tests/fuzz/corpus/$t/"* "$corpus/" 2>/dev/null || true
   log="$build/fuzz_$t.log"
   # -rss_limit_mb: the readers' limits keep memory small; 2 GB means a limit is missing
-  if "$build/tests/fuzz/cimpc_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  start=$SECONDS
+  if "$build/tests/fuzz/cimpc_fuzz_$t" -max_total_time="$seconds" -runs="$((runs > 0 ? runs : -1))" -timeout=10 -rss_limit_mb=2048 \
       -max_len=65536 -dict="$(dict "$t")" -artifact_prefix="$findings/" -print_final_stats=1 \
       "$corpus" >"$log" 2>&1; then
     execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
-    echo "fuzz: $t: $execs executions in $seconds s, $cov, corpus $(ls "$corpus" | wc -l) inputs, no finding"
+    echo "fuzz: $t: $execs executions in $((SECONDS - start)) s, $cov, corpus $(ls "$corpus" | wc -l) inputs, no finding"
   else
     echo "fuzz: $t: FINDING (see $log and $findings/)" >&2
     tail -30 "$log" >&2
