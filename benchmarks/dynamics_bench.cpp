@@ -1,11 +1,11 @@
 // Rigid-body dynamics of Achilles (nq 25, nv 24): cimpc's algorithms and, in the same binary,
-// MuJoCo 2.2.2's counterparts on the same states (converted with cimpc/io/mujoco_layout.hpp),
+// MuJoCo 2.2.2's counterparts on the same states (converted with cimpc/multibody/state_layout.hpp),
 // so that ratios come from one run. Results and the command: docs/benchmarks.md.
 
 #include "fixture.hpp"  // first: cimpc/io/urdf.hpp must precede <filesystem> (std::quoted)
 
 #ifdef CIMPC_HAS_MUJOCO
-#include "cimpc/io/mujoco_layout.hpp"
+#include "cimpc/multibody/state_layout.hpp"
 #include "mujoco/mujoco_achilles.hpp"
 #endif
 
@@ -128,10 +128,10 @@ const MujocoAchilles& mujoco_achilles() {
     for (const auto& s : robot.states) {
       const auto& model = robot.model;
       out.states.push_back(MujocoState{
-          out.mj.scatter_q(cimpc::io::q_to_mujoco(model, s.q)),
-          out.mj.scatter_v(cimpc::io::v_to_mujoco(model, s.q, s.v)),
-          out.mj.scatter_v(cimpc::io::a_to_mujoco(model, s.q, s.a)),
-          out.mj.scatter_v(cimpc::io::tau_to_mujoco(model, s.q, s.tau))});
+          out.mj.scatter_q(cimpc::q_to_mujoco(model, s.q)),
+          out.mj.scatter_v(cimpc::v_to_mujoco(model, s.q, s.v)),
+          out.mj.scatter_v(cimpc::a_to_mujoco(model, s.q, s.a)),
+          out.mj.scatter_v(cimpc::tau_to_mujoco(model, s.q, s.tau))});
     }
     return out;
   }();

@@ -7,7 +7,7 @@
 // Two settings on the same reference and warm start:
 //  - the humanoid MPC's ("achilles_N25" and its "..._central_differences" variants,
 //    BM_MpcSolve/achilles_N25_3it):
-//    exactly sim::MpcParameters::paper_defaults() (the paper's weights, N, dt, Delta_0 = 10, no
+//    exactly control::MpcParameters::paper_defaults() (the paper's weights, N, dt, Delta_0 = 10, no
 //    equality constraints: the paper relies on the base-torque penalty R = 100, idto-method.md
 //    §7). Only the reference differs from the closed loop (the walking-like one above instead
 //    of the HLIP reference). Until 2026-12-15 this was "achilles_N25_mpc_settings";
@@ -27,7 +27,7 @@
 #include <benchmark/benchmark.h>
 
 #include "cimpc/idto/trajectory_optimizer.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/closed_loop.hpp"
 #include "fixture.hpp"
 #include "test_utils/achilles_problem.hpp"
 
@@ -93,7 +93,7 @@ idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod deri
   opt.solve(solution, stats);
 }
 
-idto::ProblemDefinition mpc_problem(const sim::MpcParameters& mpc) {
+idto::ProblemDefinition mpc_problem(const control::MpcParameters& mpc) {
   idto::ProblemDefinition p = walking_problem(mpc.num_steps, mpc.time_step);
   p.Qq = mpc.Qq;
   p.Qv = mpc.Qv;
@@ -103,7 +103,7 @@ idto::ProblemDefinition mpc_problem(const sim::MpcParameters& mpc) {
   return p;
 }
 
-idto::SolverParameters mpc_solver(const sim::MpcParameters& mpc, int iterations) {
+idto::SolverParameters mpc_solver(const control::MpcParameters& mpc, int iterations) {
   idto::SolverParameters params = mpc.solver;  // as closed_loop.hpp's MpcController::solve
   params.max_iterations = iterations;
   return params;
@@ -152,7 +152,7 @@ void run_mpc(benchmark::State& state, int iterations,
              idto::DerivativeMethod derivatives = idto::DerivativeMethod::kAnalytic,
              idto::ContactDerivativeMethod contact_derivatives =
                  idto::ContactDerivativeMethod::kAnalytic) {
-  const sim::MpcParameters mpc = sim::MpcParameters::paper_defaults();
+  const control::MpcParameters mpc = control::MpcParameters::paper_defaults();
   idto::SolverParameters params = mpc_solver(mpc, iterations);
   params.derivatives = derivatives;
   params.contact_derivatives = contact_derivatives;
@@ -175,7 +175,7 @@ void BM_MpcSolveConstrained(benchmark::State& state) {
   run_generic(state, 3, idto::DerivativeMethod::kAnalytic);
 }
 void BM_MpcSolve(benchmark::State& state) {
-  run_mpc(state, sim::MpcParameters::paper_defaults().iterations);
+  run_mpc(state, control::MpcParameters::paper_defaults().iterations);
 }
 
 }  // namespace

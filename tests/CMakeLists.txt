@@ -33,7 +33,7 @@ cimpc_set_warnings(cimpc_catch_main)
 set(cimpc_test_timeout 600 CACHE STRING "CTest timeout of each test executable, in seconds")
 
 # Folders that are not test modules.
-set(cimpc_test_excluded_dirs packaging test_utils)
+set(cimpc_test_excluded_dirs packaging test_utils layers)
 
 # Glob the test files themselves, so CONFIGURE_DEPENDS sees new files and new folders alike.
 file(GLOB cimpc_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cpp")
@@ -147,3 +147,8 @@ set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${cimpc_test_t
 # skip (Debian's python3 with Optuna missing).
 add_test(NAME tuning COMMAND bash "${PROJECT_SOURCE_DIR}/tools/tuning/run_tests.sh")
 set_tests_properties(tuning PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${cimpc_test_timeout})
+
+# The layers of include/cimpc (docs/building.md#layers): which layer may include which; the
+# self-test checks that the check finds planted violations.
+add_test(NAME layers COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh")
+add_test(NAME layers_self_test COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh" --self-test)

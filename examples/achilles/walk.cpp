@@ -1,6 +1,6 @@
 // achilles_walk: runs one scenario of the Achilles humanoid in closed loop and writes log.csv,
 // summary.json and report.html (3-D replay and plots) into --out. All logic lives in the
-// library (cimpc/sim/closed_loop.hpp); this file parses arguments and writes the outputs.
+// library (cimpc/control/closed_loop.hpp); this file parses arguments and writes the outputs.
 
 #include <cmath>
 #include <cstdio>
@@ -14,11 +14,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cimpc/io/report.hpp"
+#include "cimpc/control/walk_report.hpp"
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/io/walk_output.hpp"
-#include "cimpc/io/walker_yaml.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/walk_output.hpp"
+#include "cimpc/control/walker_yaml.hpp"
+#include "cimpc/control/closed_loop.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Achilles humanoid walking in closed loop (built-in simulator or MuJoCo). Writes DIR/log.csv, "
@@ -58,17 +58,17 @@ int main(int argc, char** argv) {
       s << x;
       return s.str();
     };
-    if (duration && !(*duration > 0 && *duration <= cimpc::sim::Scenario::kMaxDuration))
+    if (duration && !(*duration > 0 && *duration <= cimpc::control::Scenario::kMaxDuration))
       throw cimpc::ConfigError("--duration must be in (0, 3600] s, got " + number(*duration));
     if (push_time && !(*push_time >= 0 && std::isfinite(*push_time)))
       throw cimpc::ConfigError("--push-time must be a finite time >= 0 s, got " + number(*push_time));
     const cimpc::Model model = cimpc::io::load_urdf(urdf);
-    cimpc::sim::Scenario scenario = cimpc::sim::make_scenario(scenario_name, seed);
+    cimpc::control::Scenario scenario = cimpc::control::make_scenario(scenario_name, seed);
     if (duration) scenario.duration = *duration;
     if (push_time) scenario.set_push_start(*push_time);
-    const cimpc::sim::ControllerKind controller = cimpc::sim::parse_controller(controller_name);
+    const cimpc::control::ControllerKind controller = cimpc::control::parse_controller(controller_name);
     if (configs.empty()) configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
-    cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(configs);
+    cimpc::control::WalkerParameters params = cimpc::control::load_walker_parameters(configs);
     if (simulator_name) {
       params.simulator.engine = cimpc::sim::parse_simulator_engine(*simulator_name);
       params.simulator.validate();
@@ -90,16 +90,16 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, terminal ? "\r%s/%s: t = %6.2f s of %.1f s (%3d%%)" : "%s/%s: t = %6.2f s of %.1f s (%3d%%)\n",
                    scenario_name.c_str(), controller_name.c_str(), t, scenario.duration, percent);
     };
-    const cimpc::sim::RunResult run =
-        cimpc::sim::run_closed_loop(model, scenario, controller, params, progress);
+    const cimpc::control::RunResult run =
+        cimpc::control::run_closed_loop(model, scenario, controller, params, progress);
     if (!quiet && terminal) std::fprintf(stderr, "\n");
     // a run that stopped in its first step has nothing to show: say why, write nothing
     if (run.log.empty())
       throw cimpc::Error("the run stopped in its first step: " +
                          (run.summary.failure.empty() ? std::string("no log row") : run.summary.failure));
     const auto& s = run.summary;
-    const auto fields = cimpc::io::summary_fields(s);
-    const auto field = [&](const char* key) { return cimpc::io::format_summary_field(fields, key); };
+    const auto fields = cimpc::control::summary_fields(s);
+    const auto field = [&](const char* key) { return cimpc::control::format_summary_field(fields, key); };
     const std::string outcome = std::string(s.fell ? "FELL" : "ok") + " after " +
                                 cimpc::io::internal::report::fixed(s.duration_s, 1) + " s";
 
@@ -120,12 +120,12 @@ int main(int argc, char** argv) {
     for (const std::string& name : outputs) std::filesystem::remove(out_dir + "/" + name);
     std::vector<std::string> written;
     try {
-      cimpc::io::write_walk_log_csv(out_dir + "/log.csv", model, run);
+      cimpc::control::write_walk_log_csv(out_dir + "/log.csv", model, run);
       written.push_back("log.csv");
-      cimpc::io::write_walk_summary_json(out_dir + "/summary.json", scenario_name, controller_name, run.summary);
+      cimpc::control::write_walk_summary_json(out_dir + "/summary.json", scenario_name, controller_name, run.summary);
       written.push_back("summary.json");
       if (with_report) {
-        cimpc::io::write_walk_report_html(out_dir + "/report.html", model, scenario, run, report);
+        cimpc::control::write_walk_report_html(out_dir + "/report.html", model, scenario, run, report);
         written.push_back("report.html");
       }
     } catch (...) {

@@ -28,8 +28,8 @@
 #include "aggregate.hpp"
 #include "cimpc/experiment/runner.hpp"
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/io/walker_yaml.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/walker_yaml.hpp"
+#include "cimpc/control/closed_loop.hpp"
 #include "protocols.hpp"
 
 namespace fs = std::filesystem;
@@ -169,12 +169,12 @@ void write_results(const fs::path& dir, const Protocol& protocol, const std::vec
   cimpc::io::write_file_atomically((dir / "table.csv").string(), a.table_csv);
 }
 
-cimpc::sim::ControllerKind controller_kind(const std::string& name) { return cimpc::sim::parse_controller(name); }
+cimpc::control::ControllerKind controller_kind(const std::string& name) { return cimpc::control::parse_controller(name); }
 
 int run_experiments(RunConfig c) {
   if (c.configs.empty()) c.configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
   const cimpc::Model model = cimpc::io::load_urdf(c.urdf);
-  cimpc::sim::WalkerParameters params = cimpc::io::load_walker_parameters(c.configs);
+  cimpc::control::WalkerParameters params = cimpc::control::load_walker_parameters(c.configs);
   if (c.simulator) {
     params.simulator.engine = cimpc::sim::parse_simulator_engine(*c.simulator);
     params.simulator.validate();
@@ -186,8 +186,8 @@ int run_experiments(RunConfig c) {
   ps.t_ssp = params.gait.t_ssp;
   ps.simulator = cimpc::sim::simulator_engine_name(params.simulator.engine);
   ps.nbodies = model.nbodies;
-  if (c.noise_reach == "reference") ps.noise_reach = cimpc::sim::StateNoiseReach::kReferenceOnly;
-  else if (c.noise_reach == "controller") ps.noise_reach = cimpc::sim::StateNoiseReach::kWholeController;
+  if (c.noise_reach == "reference") ps.noise_reach = cimpc::control::StateNoiseReach::kReferenceOnly;
+  else if (c.noise_reach == "controller") ps.noise_reach = cimpc::control::StateNoiseReach::kWholeController;
   else throw cimpc::ConfigError("--noise-reach must be reference or controller, got '" + c.noise_reach + "'");
   const std::vector<Protocol> protocols = make_protocols(ps);
   const ex::Shard shard = c.shard_text.empty() ? ex::Shard{} : ex::parse_shard(c.shard_text);
@@ -240,7 +240,7 @@ int run_experiments(RunConfig c) {
       std::mt19937_64 rng(seed);
       TrialSetup setup = protocol->setup(*row, key.index, rng);
       const auto tic = std::chrono::steady_clock::now();
-      const cimpc::sim::RunResult run = cimpc::sim::run_closed_loop(model, setup.scenario, controller_kind(key.controller), params);
+      const cimpc::control::RunResult run = cimpc::control::run_closed_loop(model, setup.scenario, controller_kind(key.controller), params);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - tic).count();
       ex::TrialOutput out;
       out.record["seed"] = hex(seed);

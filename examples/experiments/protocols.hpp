@@ -17,12 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cimpc/experiment/runner.hpp"
-#include "cimpc/sim/closed_loop.hpp"
-#include "cimpc/sim/scenario.hpp"
+#include "cimpc/control/closed_loop.hpp"
+#include "cimpc/control/scenario.hpp"
 
 namespace cimpc_experiments {
 
 using cimpc::experiment::Json;
+namespace control = cimpc::control;
 namespace sim = cimpc::sim;
 
 /// Settings every protocol shares (from the walker settings and the command line).
@@ -31,13 +32,13 @@ struct ProtocolSettings {
   double z0 = 0.62;      ///< [m] COM height command of every protocol (the paper's table)
   /// where state-estimation noise reaches (uncertainty): the reference generator only, as the
   /// paper's code, or the whole controller (the MPC's initial state too), the harsher
-  sim::StateNoiseReach noise_reach = sim::StateNoiseReach::kReferenceOnly;
+  control::StateNoiseReach noise_reach = control::StateNoiseReach::kReferenceOnly;
   int nbodies = 0;       ///< of the robot model (mass errors per body)
   std::string simulator = "builtin";  ///< the physics engine (builtin or mujoco)
 
   Json to_json() const {
     return Json{{"t_ssp", t_ssp}, {"z0", z0},
-                {"noise_reach", noise_reach == sim::StateNoiseReach::kReferenceOnly ? "reference" : "controller"},
+                {"noise_reach", noise_reach == control::StateNoiseReach::kReferenceOnly ? "reference" : "controller"},
                 {"nbodies", nbodies}, {"simulator", simulator}};
   }
 };
@@ -50,7 +51,7 @@ struct Row {
 
 /// What a trial's scenario is and what was drawn for it.
 struct TrialSetup {
-  sim::Scenario scenario;
+  control::Scenario scenario;
   Json draws = Json::object();
 };
 
@@ -65,9 +66,9 @@ struct Protocol {
   bool random = true;
   std::function<TrialSetup(const Row&, int index, std::mt19937_64& rng)> setup;
   /// metrics of a finished run (success is "did not fall" for every protocol)
-  std::function<Json(const Row&, const TrialSetup&, const sim::RunResult&)> metrics;
+  std::function<Json(const Row&, const TrialSetup&, const control::RunResult&)> metrics;
   /// per-trial series to keep for figures (trial 0 of each row and controller), or empty
-  std::function<std::string(const Row&, const TrialSetup&, const sim::RunResult&)> series_csv;
+  std::function<std::string(const Row&, const TrialSetup&, const control::RunResult&)> series_csv;
   /// the paper's successes out of its trials per (row, controller), where it reports them
   std::function<Json(const Row&, const std::string& controller)> paper;
 };
@@ -92,8 +93,8 @@ inline std::uint64_t trial_seed(const std::string& experiment, const std::string
   return fnv1a(seed_set == "report" ? key : seed_set + ":" + key);
 }
 
-inline sim::CommandKeyframe keyframe(double t, double vx, double z0, double wz = 0.0) {
-  sim::CommandKeyframe k;
+inline control::CommandKeyframe keyframe(double t, double vx, double z0, double wz = 0.0) {
+  control::CommandKeyframe k;
   k.t = t;
   k.command.vx = vx;
   k.command.wz = wz;
@@ -102,7 +103,7 @@ inline sim::CommandKeyframe keyframe(double t, double vx, double z0, double wz =
 }
 
 /// v_x of the base in the commanded heading frame, per log row.
-inline double heading_vx(const sim::LogRow& r) { return std::cos(r.heading) * r.v[3] + std::sin(r.heading) * r.v[4]; }
+inline double heading_vx(const control::LogRow& r) { return std::cos(r.heading) * r.v[3] + std::sin(r.heading) * r.v[4]; }
 
 inline double round_to(double x, int decimals) {
   const double s = std::pow(10.0, decimals);
@@ -110,7 +111,7 @@ inline double round_to(double x, int decimals) {
 }
 
 /// The fall fields every record carries.
-inline Json outcome_json(const sim::RunResult& run) {
+inline Json outcome_json(const control::RunResult& run) {
   return Json{{"success", !run.summary.fell}, {"fell", run.summary.fell},
               {"fall_time", run.summary.fell ? Json(round_to(run.summary.duration_s, 3)) : Json(nullptr)},
               {"cause", run.summary.failure}};
@@ -118,8 +119,8 @@ inline Json outcome_json(const sim::RunResult& run) {
 
 
 /// §13.1 of the protocols in docs/experiments.md: 0 -> 0.5 m/s over 4 s, hold 6 s, down over 4 s, 20 s.
-inline sim::Scenario velocity_profile_scenario(const ProtocolSettings& s, double duration) {
-  sim::Scenario sc = sim::make_scenario("stand");
+inline control::Scenario velocity_profile_scenario(const ProtocolSettings& s, double duration) {
+  control::Scenario sc = control::make_scenario("stand");
   sc.name = "velocity_profile";
   sc.duration = duration;
   sc.commands = {keyframe(0.0, 0.0, s.z0), keyframe(4.0, 0.5, s.z0), keyframe(10.0, 0.5, s.z0),
@@ -130,8 +131,8 @@ inline sim::Scenario velocity_profile_scenario(const ProtocolSettings& s, double
 }
 
 /// Walking forward at 0.5 m/s (ramp over 4 s from rest, then hold) for `duration`.
-inline sim::Scenario forward_walk_scenario(const ProtocolSettings& s, double duration) {
-  sim::Scenario sc = sim::make_scenario("stand");
+inline control::Scenario forward_walk_scenario(const ProtocolSettings& s, double duration) {
+  control::Scenario sc = control::make_scenario("stand");
   sc.name = "forward_walk";
   sc.duration = duration;
   sc.commands = {keyframe(0.0, 0.0, s.z0), keyframe(4.0, 0.5, s.z0), keyframe(duration, 0.5, s.z0)};
@@ -141,12 +142,12 @@ inline sim::Scenario forward_walk_scenario(const ProtocolSettings& s, double dur
 }
 
 /// One CSV of the contact schedule: t, then 0/1 per sphere (|f| > 1 N), then the push force.
-inline std::string contact_schedule_csv(const sim::Scenario& scenario, const sim::RunResult& run) {
+inline std::string contact_schedule_csv(const control::Scenario& scenario, const control::RunResult& run) {
   std::string out = "t";
   for (const auto& n : run.sphere_names) out += "," + n;
   out += ",push_fx,push_fy\n";
   char buf[64];
-  for (const sim::LogRow& r : run.log) {
+  for (const control::LogRow& r : run.log) {
     std::snprintf(buf, sizeof(buf), "%.3f", r.t);
     out += buf;
     for (const auto& f : r.contact_force_W) out += f.norm() > 1.0 ? ",1" : ",0";
@@ -172,11 +173,11 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
     p.default_trials = 1;
     p.quick_trials = 1;
     p.setup = [s](const Row&, int, std::mt19937_64&) { return TrialSetup{velocity_profile_scenario(s, 20.0), Json::object()}; };
-    p.metrics = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
+    p.metrics = [](const Row&, const TrialSetup&, const control::RunResult& run) {
       double overshoot = 0, residual = 0, moved_after_stop = 0;
       int residual_samples = 0;
-      const sim::LogRow* at_stop = nullptr;
-      for (const sim::LogRow& r : run.log) {
+      const control::LogRow* at_stop = nullptr;
+      for (const control::LogRow& r : run.log) {
         overshoot = std::max(overshoot, heading_vx(r) - 0.5);
         if (r.t >= 18.0) {
           residual += std::abs(heading_vx(r));
@@ -192,10 +193,10 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
                   {"distance_after_stop", round_to(moved_after_stop, 4)},
                   {"distance", round_to(run.summary.distance_m, 4)}};
     };
-    p.series_csv = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
+    p.series_csv = [](const Row&, const TrialSetup&, const control::RunResult& run) {
       std::string out = "t,cmd_vx,vx\n";
       char buf[96];
-      for (const sim::LogRow& r : run.log) {
+      for (const control::LogRow& r : run.log) {
         std::snprintf(buf, sizeof(buf), "%.3f,%.4f,%.4f\n", r.t, r.command.vx, heading_vx(r));
         out += buf;
       }
@@ -219,10 +220,10 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
       const double r = R * std::sqrt(unit(rng)), theta = 2.0 * std::numbers::pi * unit(rng);
       const double start = 2.0 + offset(rng);
       TrialSetup t;
-      t.scenario = sim::make_scenario("stand");
+      t.scenario = control::make_scenario("stand");
       t.scenario.name = "random_push";
       for (auto& k : t.scenario.commands) k.command.z0 = s.z0;
-      t.scenario.pushes = {sim::Push{start, 0.1, Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0)}};
+      t.scenario.pushes = {control::Push{start, 0.1, Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0)}};
       t.scenario.duration = start + 0.1 + 4.0;
       // where in the gait cycle (two steps, the clock starting at t = 0) the push starts
       const double phase = std::fmod(start, 2.0 * s.t_ssp) / (2.0 * s.t_ssp);
@@ -230,7 +231,7 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
                      {"force", round_to(r, 3)}, {"push_start", round_to(start, 4)}, {"gait_phase", round_to(phase, 4)}};
       return t;
     };
-    p.metrics = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
+    p.metrics = [](const Row&, const TrialSetup&, const control::RunResult& run) {
       return Json{{"distance", round_to(run.summary.distance_m, 4)}};
     };
     p.paper = [](const Row& row, const std::string& controller) -> Json {
@@ -256,15 +257,15 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
       t.scenario = forward_walk_scenario(s, 10.0);
       t.scenario.name = "push_schedule";
       const double start = 6.0 + offset(rng);
-      t.scenario.pushes = {sim::Push{start, 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
+      t.scenario.pushes = {control::Push{start, 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
       t.draws = Json{{"push_start", round_to(start, 4)}};
       return t;
     };
-    p.metrics = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
+    p.metrics = [](const Row&, const TrialSetup&, const control::RunResult& run) {
       return Json{{"distance", round_to(run.summary.distance_m, 4)},
                   {"mean_abs_vx_error_hold", round_to(run.summary.mean_abs_vx_error_hold, 4)}};
     };
-    p.series_csv = [](const Row&, const TrialSetup& t, const sim::RunResult& run) {
+    p.series_csv = [](const Row&, const TrialSetup& t, const control::RunResult& run) {
       return contact_schedule_csv(t.scenario, run);
     };
     out.push_back(std::move(p));
@@ -283,11 +284,11 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
       t.scenario = forward_walk_scenario(s, 10.0);
       t.scenario.name = "push_phase_sweep";
       const double start = 6.0 - s.t_ssp + index * (2.0 * s.t_ssp / 35.0);
-      t.scenario.pushes = {sim::Push{start, 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
+      t.scenario.pushes = {control::Push{start, 0.2, Eigen::Vector3d(50.0, -50.0, 0.0)}};
       t.draws = Json{{"push_start", round_to(start, 4)}, {"cycle_fraction", round_to(index / 35.0, 4)}};
       return t;
     };
-    p.metrics = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
+    p.metrics = [](const Row&, const TrialSetup&, const control::RunResult& run) {
       return Json{{"distance", round_to(run.summary.distance_m, 4)}};
     };
     out.push_back(std::move(p));
@@ -329,7 +330,7 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
       Json draws = Json::object();
       if (sm > 0) {
         std::mt19937_64 mass_rng(mass_seed);
-        t.scenario.link_mass_factors = sim::draw_link_mass_factors(s.nbodies, sm, mass_rng);
+        t.scenario.link_mass_factors = control::draw_link_mass_factors(s.nbodies, sm, mass_rng);
         double lo = 1e300, hi = -1e300;
         for (std::size_t b = 1; b < t.scenario.link_mass_factors.size(); ++b) {
           lo = std::min(lo, t.scenario.link_mass_factors[b]);
@@ -340,14 +341,14 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
       }
       if (row.parameters.at("terrain").get<bool>()) {
         std::mt19937_64 terrain_rng(terrain_seed);
-        sim::add_terrain_spheres(t.scenario.environment, terrain_rng);
+        control::add_terrain_spheres(t.scenario.environment, terrain_rng);
         draws["terrain_spheres"] = t.scenario.environment.spheres.size();
       }
       draws["noise_seed"] = t.scenario.seed;
       t.draws = std::move(draws);
       return t;
     };
-    p.metrics = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
+    p.metrics = [](const Row&, const TrialSetup&, const control::RunResult& run) {
       return Json{{"distance", round_to(run.summary.distance_m, 4)}};
     };
     p.paper = [](const Row& row, const std::string& controller) -> Json {
@@ -373,13 +374,13 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
     p.setup = [](const Row& row, int, std::mt19937_64& rng) {
       TrialSetup t;
       const unsigned seed = static_cast<unsigned>(rng() & 0xffffffffu);
-      t.scenario = sim::make_scenario(row.parameters.at("scenario").get<std::string>(), seed);
+      t.scenario = control::make_scenario(row.parameters.at("scenario").get<std::string>(), seed);
       if (row.parameters.at("random").get<bool>()) t.draws = Json{{"scenario_seed", seed}};
       if (!t.scenario.pushes.empty()) t.draws["push_start"] = round_to(t.scenario.pushes.front().start, 4);
       return t;
     };
-    p.metrics = [](const Row&, const TrialSetup&, const sim::RunResult& run) {
-      const sim::RunSummary& s = run.summary;
+    p.metrics = [](const Row&, const TrialSetup&, const control::RunResult& run) {
+      const control::RunSummary& s = run.summary;
       return Json{{"distance", round_to(s.distance_m, 4)},
                   {"mean_abs_vx_error_hold", round_to(s.mean_abs_vx_error_hold, 4)},
                   {"final_heading_error_deg", round_to(s.final_heading_error_deg, 3)},

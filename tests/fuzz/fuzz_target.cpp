@@ -2,7 +2,7 @@
 // executable per reader, chosen by CIMPC_FUZZ_TARGET:
 //   1 urdf         io::load_urdf_string              (URDF text)
 //   2 yaml         io::load_yaml_string + a walk over every node and typed getter
-//   3 walker       io::read_walker_parameters        (walker settings YAML)
+//   3 walker       control::read_walker_parameters        (walker settings YAML)
 //   4 trajopt      io::read_trajopt                  (trajectory problem YAML; URDF paths
 //                                                     resolve in examples/trajopt)
 //   5 environment  io::read_environment              (environment YAML)
@@ -16,7 +16,7 @@
 #include "cimpc/io/environment_yaml.hpp"
 #include "cimpc/io/trajopt_yaml.hpp"
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/io/walker_yaml.hpp"
+#include "cimpc/control/walker_yaml.hpp"
 #include "cimpc/io/yaml.hpp"
 
 namespace {
@@ -52,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif CIMPC_FUZZ_TARGET == 2
     walk(cimpc::io::load_yaml_string(text, "fuzz.yaml"), 0);
 #elif CIMPC_FUZZ_TARGET == 3
-    (void)cimpc::io::read_walker_parameters(cimpc::io::load_yaml_string(text, "fuzz.yaml"));
+    (void)cimpc::control::read_walker_parameters(cimpc::io::load_yaml_string(text, "fuzz.yaml"));
 #elif CIMPC_FUZZ_TARGET == 4
     (void)cimpc::io::read_trajopt(cimpc::io::load_yaml_string(text, CIMPC_FUZZ_TRAJOPT_DIR "/fuzz.yaml"));
 #elif CIMPC_FUZZ_TARGET == 5

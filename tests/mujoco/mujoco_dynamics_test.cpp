@@ -17,7 +17,7 @@
 #include <random>
 #include <string>
 
-#include "cimpc/io/mujoco_layout.hpp"
+#include "cimpc/multibody/state_layout.hpp"
 #include "test_utils/models.hpp"
 #endif  // CIMPC_HAS_MUJOCO
 
@@ -108,18 +108,18 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
     VectorXd tau(model.nv);
     for (int i = 0; i < model.nv; ++i) tau[i] = 20.0 * unit(rng);
 
-    const VectorXd q_mj = mj.scatter_q(cimpc::io::q_to_mujoco(model, s.q));
-    const VectorXd q_mj_cimpc_order = cimpc::io::q_to_mujoco(model, s.q);
-    const VectorXd v_mj = mj.scatter_v(cimpc::io::v_to_mujoco(model, s.q, v));
-    const VectorXd a_mj = mj.scatter_v(cimpc::io::a_to_mujoco(model, s.q, s.a));
-    const VectorXd tau_mj = mj.scatter_v(cimpc::io::tau_to_mujoco(model, s.q, tau));
+    const VectorXd q_mj = mj.scatter_q(cimpc::q_to_mujoco(model, s.q));
+    const VectorXd q_mj_cimpc_order = cimpc::q_to_mujoco(model, s.q);
+    const VectorXd v_mj = mj.scatter_v(cimpc::v_to_mujoco(model, s.q, v));
+    const VectorXd a_mj = mj.scatter_v(cimpc::a_to_mujoco(model, s.q, s.a));
+    const VectorXd tau_mj = mj.scatter_v(cimpc::tau_to_mujoco(model, s.q, tau));
 
     // mass matrix: position stage, then the dense M
     mj.set_state(q_mj, v_mj);
     mj_fwdPosition(m, d);
     mj_fullM(m, M_mj_full.data(), d->qM);  // symmetric, so row/column major does not matter
     const MatrixXd M_from_mj =
-        cimpc::io::mass_matrix_from_mujoco(model, q_mj_cimpc_order, mj.gather_vv(M_mj_full));
+        cimpc::mass_matrix_from_mujoco(model, q_mj_cimpc_order, mj.gather_vv(M_mj_full));
     err_M = std::max(err_M, rel(cimpc::crba(model, data, s.q), M_from_mj));
 
     // COM of the whole robot (subtree of the floating body) and contact-sphere centres
@@ -138,28 +138,28 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
       // translational Jacobian of the centre (MuJoCo: row-major 3 x nv)
       mj_jac(m, d, jacp.data(), nullptr, p_mj.data(), mj.body_index[sphere.body]);
       const MatrixXd J_from_mj =
-          cimpc::io::jacobian_from_mujoco(model, q_mj_cimpc_order, mj.gather_cols(MatrixXd(jacp)));
+          cimpc::jacobian_from_mujoco(model, q_mj_cimpc_order, mj.gather_cols(MatrixXd(jacp)));
       cimpc::point_jacobian(model, data, sphere.body, p_W, J_cimpc);
       err_jac = std::max(err_jac, rel(J_cimpc, J_from_mj));
     }
 
     // bias forces C v + g (mj_fwdVelocity fills qfrc_bias by RNE with zero acceleration)
     mj_fwdVelocity(m, d);
-    const VectorXd bias_mj = cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_bias));
+    const VectorXd bias_mj = cimpc::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_bias));
     err_bias = std::max(err_bias, rel(cimpc::nonlinear_effects(model, data, s.q, v), bias_mj));
 
     // inverse dynamics with gravity and Coriolis: qacc in, qfrc_inverse out
     for (int i = 0; i < m->nv; ++i) d->qacc[i] = a_mj[i];
     mj_inverse(m, d);
     const VectorXd tau_from_mj =
-        cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse));
+        cimpc::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse));
     err_rnea = std::max(err_rnea, rel(cimpc::rnea(model, data, s.q, v, s.a), tau_from_mj));
 
     // forward dynamics: qfrc_applied in, qacc out
     for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = tau_mj[i];
     mj_forward(m, d);
     const VectorXd a_from_mj =
-        cimpc::io::a_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qacc));
+        cimpc::a_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qacc));
     err_aba = std::max(err_aba, rel(cimpc::aba(model, data, s.q, v, tau), a_from_mj));
     for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0;
 
@@ -168,7 +168,7 @@ TEST_CASE("mujoco: M, RNEA, bias, ABA, COM and contact spheres on random states"
     for (int i = 0; i < m->nv; ++i) d->qacc[i] = 0;
     mj_inverse(m, d);
     const VectorXd g_from_mj =
-        cimpc::io::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse));
+        cimpc::tau_from_mujoco(model, q_mj_cimpc_order, mj.gather_v(d->qfrc_inverse));
     err_gravity = std::max(err_gravity, rel(cimpc::generalized_gravity(model, data, s.q), g_from_mj));
   }
   WARN("max relative error over " << kStates << " states: M " << err_M << ", RNEA " << err_rnea
@@ -197,7 +197,7 @@ TEST_CASE("mujoco: a wrong layout is caught (the comparison can fail)", "[mujoco
   cimpc::Data data(model);
   std::mt19937 rng(99);
   const auto s = cimpc::test::random_state(model, rng);
-  const VectorXd q_mj_cimpc_order = cimpc::io::q_to_mujoco(model, s.q);
+  const VectorXd q_mj_cimpc_order = cimpc::q_to_mujoco(model, s.q);
   mj.set_state(mj.scatter_q(q_mj_cimpc_order), mj.scatter_v(s.v));
   const VectorXd a_mj = mj.scatter_v(s.a);
   for (int i = 0; i < m->nv; ++i) d->qacc[i] = a_mj[i];

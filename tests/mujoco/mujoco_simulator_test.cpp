@@ -15,7 +15,7 @@
 
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/closed_loop.hpp"
 #include "test_utils/models.hpp"
 #include "test_utils/optional.hpp"
 
@@ -26,6 +26,7 @@ using cimpc::Model;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 namespace sim = cimpc::sim;
+namespace control = cimpc::control;
 
 const Model& achilles_model() {
   static const Model model = cimpc::io::load_urdf(cimpc::test::achilles_urdf_path());
@@ -85,7 +86,7 @@ TEST_CASE("mujoco simulator: the compiled model is cimpc's and MuJoCo's own URDF
   mj_fullM(&m, M_sim.data(), simulator.mj_data().qM);
   const cimpc::test::MujocoModel urdf_import =
       cimpc::test::load_mujoco_model(model, cimpc::test::achilles_urdf_path());
-  const VectorXd q_mj = cimpc::io::q_to_mujoco(model, q);
+  const VectorXd q_mj = cimpc::q_to_mujoco(model, q);
   urdf_import.set_state(urdf_import.scatter_q(q_mj), VectorXd::Zero(model.nv));
   mj_fwdPosition(urdf_import.m.get(), urdf_import.d.get());
   MatrixXd M_urdf(model.nv, model.nv);
@@ -93,7 +94,7 @@ TEST_CASE("mujoco simulator: the compiled model is cimpc's and MuJoCo's own URDF
   CHECK((urdf_import.gather_vv(M_urdf) - M_sim).cwiseAbs().maxCoeff() < 1e-9);
   // and against cimpc's CRBA, through the layout converters
   cimpc::Data data(model);
-  const MatrixXd M_cimpc = cimpc::io::mass_matrix_from_mujoco(model, q_mj, M_sim);
+  const MatrixXd M_cimpc = cimpc::mass_matrix_from_mujoco(model, q_mj, M_sim);
   CHECK((M_cimpc - cimpc::crba(model, data, q)).cwiseAbs().maxCoeff() < 1e-9);
   // sphere centres
   cimpc::forward_kinematics(model, data, q);
@@ -119,8 +120,8 @@ TEST_CASE("mujoco simulator: states round-trip and free fall keeps the COM on a 
   CHECK(simulator.time() == 1.5);
   VectorXd q_back(model.nq), v_back(model.nv);
   const Eigen::Map<const VectorXd> qpos(simulator.mj_data().qpos, model.nq), qvel(simulator.mj_data().qvel, model.nv);
-  cimpc::io::q_from_mujoco(model, VectorXd(qpos), q_back);
-  cimpc::io::v_from_mujoco(model, VectorXd(qpos), VectorXd(qvel), v_back);
+  cimpc::q_from_mujoco(model, VectorXd(qpos), q_back);
+  cimpc::v_from_mujoco(model, VectorXd(qpos), VectorXd(qvel), v_back);
   CHECK((q_back - s.q).cwiseAbs().maxCoeff() < 1e-15);
   CHECK((v_back - s.v).cwiseAbs().maxCoeff() < 1e-14);
 
@@ -145,7 +146,7 @@ TEST_CASE("mujoco simulator: PD on q0 stands 5 s on flat ground carrying the wei
   CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
-  const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
+  const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   sim::MujocoSimulator simulator(model, Environment::flat_ground(), mujoco_parameters());
   const sim::PdTarget target{params.q_standing, VectorXd::Zero(model.nv), params.kp, params.kd};
   simulator.set_state(params.q_standing, VectorXd::Zero(model.nv));
@@ -249,19 +250,19 @@ TEST_CASE("mujoco simulator: the proposed controller stands and walks 5 s in MuJ
   CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
   const Model& model = achilles_model();
-  sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
+  control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   params.simulator.engine = sim::SimulatorEngine::kMujoco;
-  sim::Scenario stand = sim::make_scenario("stand");
+  control::Scenario stand = control::make_scenario("stand");
   stand.duration = 5.0;
-  const sim::RunResult standing = sim::run_closed_loop(model, stand, sim::ControllerKind::kProposed, params);
+  const control::RunResult standing = control::run_closed_loop(model, stand, control::ControllerKind::kProposed, params);
   INFO(standing.summary.failure);
   CHECK_FALSE(standing.summary.fell);
   CHECK(standing.summary.simulator == "mujoco");
   CHECK(standing.summary.distance_m < 0.1);
 
-  sim::Scenario walk = sim::make_scenario("walk");
+  control::Scenario walk = control::make_scenario("walk");
   walk.duration = 5.0;
-  const sim::RunResult walking = sim::run_closed_loop(model, walk, sim::ControllerKind::kProposed, params);
+  const control::RunResult walking = control::run_closed_loop(model, walk, control::ControllerKind::kProposed, params);
   INFO(walking.summary.failure);
   CHECK_FALSE(walking.summary.fell);
   CHECK(walking.summary.duration_s == Approx(5.0));

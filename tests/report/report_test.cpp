@@ -17,10 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cimpc/io/report.hpp"
+#include "cimpc/control/walk_report.hpp"
 #include "cimpc/io/trajopt_yaml.hpp"
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/closed_loop.hpp"
 #include "test_utils/optional.hpp"
 
 using namespace cimpc;
@@ -59,22 +59,22 @@ std::string find_on_path(const std::string& name) {
 Model achilles() { return io::load_urdf(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf"); }
 
 /// Standing with a small push, so the page has a band to shade.
-sim::Scenario pushed_standing() {
-  sim::Scenario scenario = sim::make_scenario("stand");
+control::Scenario pushed_standing() {
+  control::Scenario scenario = control::make_scenario("stand");
   scenario.duration = 0.4;
-  scenario.pushes = {sim::Push{0.1, 0.1, Eigen::Vector3d(20.0, -10.0, 0.0)}};
+  scenario.pushes = {control::Push{0.1, 0.1, Eigen::Vector3d(20.0, -10.0, 0.0)}};
   return scenario;
 }
 
 /// 0.4 s of standing under the HLIP-guided CI-MPC (replans with iterations to plot).
-const sim::RunResult& standing_run(const Model& model) {
-  static const sim::RunResult run = sim::run_closed_loop(model, pushed_standing(), sim::ControllerKind::kProposed,
-                                                         sim::WalkerParameters::paper_defaults());
+const control::RunResult& standing_run(const Model& model) {
+  static const control::RunResult run = control::run_closed_loop(model, pushed_standing(), control::ControllerKind::kProposed,
+                                                         control::WalkerParameters::paper_defaults());
   return run;
 }
 
-sim::Scenario scenario_with_odd_names() {
-  sim::Scenario scenario = pushed_standing();
+control::Scenario scenario_with_odd_names() {
+  control::Scenario scenario = pushed_standing();
   Box step;
   step.name = "step </script> & <!-- x";  // must not break the page
   step.p_WO = Eigen::Vector3d(1.0, 0.0, 0.05);
@@ -116,15 +116,15 @@ io::TrajoptConfig hopper(int iterations) {
 
 TEST_CASE("report: a walker page holds the run as JSON, the bundle and no external reference", "[report]") {
   const Model model = achilles();
-  const sim::RunResult& run = standing_run(model);
+  const control::RunResult& run = standing_run(model);
   REQUIRE(run.log.size() >= 30);
   REQUIRE_FALSE(run.replans.empty());
   io::ReportOptions options;
   options.bundle_source = "window.x = 1; /* a '</script>' and '<!--' in a comment */";
   options.title = "stand <test>";
   const fs::path path = test_dir() / "report.html";
-  const sim::Scenario scenario = scenario_with_odd_names();
-  io::write_walk_report_html(path.string(), model, scenario, run, options);
+  const control::Scenario scenario = scenario_with_odd_names();
+  control::write_walk_report_html(path.string(), model, scenario, run, options);
   CHECK_FALSE(fs::exists(path.string() + ".tmp"));
   const std::string html = read_text(path);
 
@@ -193,7 +193,7 @@ TEST_CASE("report: a walker page holds the run as JSON, the bundle and no extern
   const json& velocity = plot_by_id(data, "velocity");
   REQUIRE(velocity["xs"].size() == run.log.size());
   const std::size_t k = run.log.size() / 2;
-  const sim::LogRow& row = run.log[k];
+  const control::LogRow& row = run.log[k];
   const double vx = std::cos(row.heading) * row.v[3] + std::sin(row.heading) * row.v[4];
   CHECK(series_by_label(velocity, "v_x measured")["values"][k].get<double>() == Approx(vx).margin(6e-5));
   CHECK(series_by_label(plot_by_id(data, "height"), "base z")["values"][k].get<double>() == Approx(row.q[6]).margin(6e-5));
@@ -243,45 +243,45 @@ TEST_CASE("report: a trajopt page replays the knots and plots the solver's histo
 
 TEST_CASE("report: a 20 s walker page stays far below 10 MB", "[report]") {
   const Model model = achilles();
-  const sim::RunResult& stand = standing_run(model);
-  sim::RunResult run;
+  const control::RunResult& stand = standing_run(model);
+  control::RunResult run;
   run.sphere_names = stand.sphere_names;
   for (int k = 0; k <= 2000; ++k) {  // 20 s at 100 Hz
-    sim::LogRow row = stand.log[static_cast<std::size_t>(k) % stand.log.size()];
+    control::LogRow row = stand.log[static_cast<std::size_t>(k) % stand.log.size()];
     row.t = 0.01 * k;
     row.q[4] = 0.5 * row.t;  // walking forward
     run.log.push_back(row);
   }
   for (int k = 0; k < 1000; ++k) run.replans.push_back({0.02 * k, 3.5, 3});
-  const std::string text = io::walk_report_json(model, sim::make_scenario("walk"), run).dump();
+  const std::string text = control::walk_report_json(model, control::make_scenario("walk"), run).dump();
   INFO("data bytes: " << text.size());
   CHECK(text.size() < 4'000'000);  // + the 0.63 MB bundle: < 5 MB per 20 s page
 }
 
 TEST_CASE("report: errors name the problem and leave no file behind", "[report]") {
   const Model model = achilles();
-  const sim::RunResult& run = standing_run(model);
-  const sim::Scenario scenario = pushed_standing();
+  const control::RunResult& run = standing_run(model);
+  const control::Scenario scenario = pushed_standing();
   const fs::path dir = test_dir();
   const std::string out = (dir / "errors.html").string();
   io::ReportOptions options;
   options.bundle_path = (dir / "no_such_bundle.js").string();
-  CHECK_THROWS_WITH(io::write_walk_report_html(out, model, scenario, run, options), Catch::Contains("no_such_bundle.js"));
+  CHECK_THROWS_WITH(control::write_walk_report_html(out, model, scenario, run, options), Catch::Contains("no_such_bundle.js"));
   options.bundle_path = dir.string();
-  CHECK_THROWS_WITH(io::write_walk_report_html(out, model, scenario, run, options), Catch::Contains("is a directory"));
-  CHECK_THROWS_WITH(io::write_walk_report_html(out, model, scenario, run, io::ReportOptions()),
+  CHECK_THROWS_WITH(control::write_walk_report_html(out, model, scenario, run, options), Catch::Contains("is a directory"));
+  CHECK_THROWS_WITH(control::write_walk_report_html(out, model, scenario, run, io::ReportOptions()),
                     Catch::Contains("no page bundle"));
   options.bundle_source = "window.x = 1;";
   const std::string bad = (dir / "no_such_dir" / "report.html").string();
-  CHECK_THROWS_AS(io::write_walk_report_html(bad, model, scenario, run, options), Error);
-  CHECK_THROWS_WITH(io::write_walk_report_html(bad, model, scenario, run, options), Catch::Contains(bad));
-  CHECK_THROWS_WITH(io::write_walk_report_html(out, model, scenario, sim::RunResult(), options),
+  CHECK_THROWS_AS(control::write_walk_report_html(bad, model, scenario, run, options), Error);
+  CHECK_THROWS_WITH(control::write_walk_report_html(bad, model, scenario, run, options), Catch::Contains(bad));
+  CHECK_THROWS_WITH(control::write_walk_report_html(out, model, scenario, control::RunResult(), options),
                     Catch::Contains("no log rows"));
-  sim::RunResult wrong = run;
+  control::RunResult wrong = run;
   wrong.log[3].q.resize(7);
-  CHECK_THROWS_WITH(io::write_walk_report_html(out, model, scenario, wrong, options), Catch::Contains("model 25"));
+  CHECK_THROWS_WITH(control::write_walk_report_html(out, model, scenario, wrong, options), Catch::Contains("model 25"));
   options.fps = std::nan("");
-  CHECK_THROWS_WITH(io::write_walk_report_html(out, model, scenario, run, options), Catch::Contains("fps"));
+  CHECK_THROWS_WITH(control::write_walk_report_html(out, model, scenario, run, options), Catch::Contains("fps"));
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out + ".tmp"));
 }
@@ -309,7 +309,7 @@ TEST_CASE("report: the pages work in headless Chromium", "[report][optional]") {
   options.bundle_path = kBundle;
   options.title = "cimpc report test: pushed standing";
   const fs::path walk_page = dir / "walk_report.html";
-  io::write_walk_report_html(walk_page.string(), model, scenario_with_odd_names(), standing_run(model), options);
+  control::write_walk_report_html(walk_page.string(), model, scenario_with_odd_names(), standing_run(model), options);
   run_browser_test(walk_page);
 
   const io::TrajoptConfig config = hopper(15);

@@ -25,7 +25,7 @@
 #include "cimpc/algorithm/crba.hpp"
 #include "cimpc/algorithm/kinematics.hpp"
 #include "cimpc/contact/environment.hpp"
-#include "cimpc/io/mujoco_layout.hpp"
+#include "cimpc/multibody/state_layout.hpp"
 #include "cimpc/multibody/configuration.hpp"
 #include "cimpc/multibody/data.hpp"
 #include "cimpc/sim/simulator_interface.hpp"
@@ -263,8 +263,8 @@ class MujocoSimulator final : public SimulatorInterface {
     check_configuration(model_, q);
     check_vector<double>(v, model_.nv, "v");
     mj_resetData(m_.get(), d_.get());
-    io::q_to_mujoco(model_, q, q_mj_);
-    io::v_to_mujoco(model_, q, v, v_mj_);
+    cimpc::q_to_mujoco(model_, q, q_mj_);
+    cimpc::v_to_mujoco(model_, q, v, v_mj_);
     for (int i = 0; i < model_.nq; ++i) d_->qpos[i] = q_mj_[i];
     for (int i = 0; i < model_.nv; ++i) d_->qvel[i] = v_mj_[i];
     d_->time = t;
@@ -300,7 +300,7 @@ class MujocoSimulator final : public SimulatorInterface {
     for (auto& c : contacts_) c = SphereContact();
     const int substeps = params_.mujoco.substeps;
     for (int k = 0; k < substeps; ++k) {
-      io::tau_to_mujoco(model_, q_, tau_base_, tau_mj_);
+      cimpc::tau_to_mujoco(model_, q_, tau_base_, tau_mj_);
       for (int i = 0; i < model_.nv; ++i) d_->qfrc_applied[i] = tau_mj_[i];
       const int bad_before = warnings();
       mj_step(m_.get(), d_.get());
@@ -369,7 +369,7 @@ class MujocoSimulator final : public SimulatorInterface {
     set_state(q, Eigen::VectorXd::Zero(model_.nv));
     Eigen::MatrixXd M_mj(model_.nv, model_.nv), M(model_.nv, model_.nv);
     mj_fullM(m_.get(), M_mj.data(), d_->qM);  // symmetric: row/column order does not matter
-    io::mass_matrix_from_mujoco(model_, q_mj_, M_mj, M);
+    cimpc::mass_matrix_from_mujoco(model_, q_mj_, M_mj, M);
     crba(model_, data_, q);
     const double scale = std::max(1.0, data_.M.cwiseAbs().maxCoeff());
     const double error = (M - data_.M).cwiseAbs().maxCoeff();
@@ -406,8 +406,8 @@ class MujocoSimulator final : public SimulatorInterface {
   void read_state() {
     for (int i = 0; i < model_.nq; ++i) q_mj_[i] = d_->qpos[i];
     for (int i = 0; i < model_.nv; ++i) v_mj_[i] = d_->qvel[i];
-    io::q_from_mujoco(model_, q_mj_, q_);
-    io::v_from_mujoco(model_, q_mj_, v_mj_, v_);
+    cimpc::q_from_mujoco(model_, q_mj_, q_);
+    cimpc::v_from_mujoco(model_, q_mj_, v_mj_, v_);
     if (!cimpc::internal::all_finite(q_) || !cimpc::internal::all_finite(v_)) {
       std::ostringstream msg;
       msg << "simulator (MuJoCo): state became non-finite at t = " << time_ << " s";

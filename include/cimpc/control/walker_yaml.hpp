@@ -10,12 +10,12 @@
 
 #include "cimpc/io/trajopt_yaml.hpp"
 #include "cimpc/io/yaml.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/closed_loop.hpp"
 
 /// The Achilles walker's settings file (examples/achilles/walker.yaml holds every key with
 /// cimpc's defaults; examples/achilles/paper.yaml is the overlay of the paper's values). Every
 /// block and key is optional: what is absent keeps the value of
-/// sim::WalkerParameters::defaults(); unknown keys are errors naming the key. Schema in
+/// control::WalkerParameters::defaults(); unknown keys are errors naming the key. Schema in
 /// docs/walker.md.
 
 namespace cimpc::internal::walker_yaml {
@@ -118,7 +118,7 @@ inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
   }
 }
 
-inline void read_pd(const YamlMap& m, sim::WalkerParameters& p) {
+inline void read_pd(const YamlMap& m, control::WalkerParameters& p) {
   const auto limb = [&](const char* leg_key, const char* arm_key, Eigen::VectorXd& by_v) {
     Eigen::VectorXd leg = by_v.segment(6, 5), arm = by_v.segment(11, 4);
     if (m.has(leg_key)) leg = m.get_vector(leg_key, 5);
@@ -131,7 +131,7 @@ inline void read_pd(const YamlMap& m, sim::WalkerParameters& p) {
   limb("kd_leg", "kd_arm", p.kd);
 }
 
-inline void read_mpc(const YamlMap& m, sim::MpcParameters& mpc) {
+inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
   // a replan's time and memory grow with N and the iterations: 200 knots (4x the paper's 25
   // ... 50) and 50 iterations bound one replan to about 0.3 s on one core
   mpc.num_steps = ranged_int(m, "num_steps", mpc.num_steps, 1, 200);
@@ -160,7 +160,7 @@ inline void read_mpc(const YamlMap& m, sim::MpcParameters& mpc) {
   mpc.solver.max_iterations = mpc.iterations;
 }
 
-inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
+inline void read_hlip(const YamlMap& m, control::WalkerParameters& p) {
   hlip::Hlip3dParameters& h = p.reference.hlip;
   constexpr double kDeg = std::numbers::pi / 180.0;
   h.hlip.t_ssp = ranged(m, "t_ssp", h.hlip.t_ssp, {0.05, 2.0});
@@ -194,13 +194,13 @@ inline void read_hlip(const YamlMap& m, sim::WalkerParameters& p) {
 
 }  // namespace cimpc::internal::walker_yaml
 
-namespace cimpc::io {
+namespace cimpc::control {
 
 /// Reads a walker settings document over `p` (cimpc's defaults, WalkerParameters::defaults(),
 /// unless given): files are overlays, each changes only the keys it names.
 /// @throws cimpc::YamlError naming file, line and key
-inline sim::WalkerParameters read_walker_parameters(
-    const YamlNode& root, sim::WalkerParameters p = sim::WalkerParameters::defaults()) {
+inline control::WalkerParameters read_walker_parameters(
+    const io::YamlNode& root, control::WalkerParameters p = control::WalkerParameters::defaults()) {
   using namespace cimpc::internal::walker_yaml;
   const YamlMap top = root.as_map({"simulator", "pd", "q_standing", "mpc", "hlip", "walker"});
   if (auto n = top.find("simulator")) {
@@ -241,16 +241,16 @@ inline sim::WalkerParameters read_walker_parameters(
   return p;
 }
 
-inline sim::WalkerParameters load_walker_parameters(const std::string& path) {
-  return read_walker_parameters(load_yaml_file(path));
+inline control::WalkerParameters load_walker_parameters(const std::string& path) {
+  return read_walker_parameters(io::load_yaml_file(path));
 }
 
 /// The files in order, each an overlay on the previous result (the first on cimpc's
 /// defaults).
-inline sim::WalkerParameters load_walker_parameters(const std::vector<std::string>& paths) {
-  sim::WalkerParameters p = sim::WalkerParameters::defaults();
-  for (const std::string& path : paths) p = read_walker_parameters(load_yaml_file(path), p);
+inline control::WalkerParameters load_walker_parameters(const std::vector<std::string>& paths) {
+  control::WalkerParameters p = control::WalkerParameters::defaults();
+  for (const std::string& path : paths) p = read_walker_parameters(io::load_yaml_file(path), p);
   return p;
 }
 
-}  // namespace cimpc::io
+}  // namespace cimpc::control

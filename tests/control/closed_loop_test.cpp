@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/io/walk_output.hpp"
-#include "cimpc/io/walker_yaml.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/walk_output.hpp"
+#include "cimpc/control/walker_yaml.hpp"
+#include "cimpc/control/closed_loop.hpp"
 
 using namespace cimpc;
 
@@ -23,10 +23,10 @@ Model achilles() {
 
 TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[closed_loop][achilles]") {
   const Model model = achilles();
-  sim::Scenario scenario = sim::make_scenario("stand");
+  control::Scenario scenario = control::make_scenario("stand");
   scenario.duration = 2.0;
-  const sim::RunResult run = sim::run_closed_loop(model, scenario, sim::ControllerKind::kHlip,
-                                                  sim::WalkerParameters::paper_defaults());
+  const control::RunResult run = control::run_closed_loop(model, scenario, control::ControllerKind::kHlip,
+                                                  control::WalkerParameters::paper_defaults());
   CHECK_FALSE(run.summary.fell);
   CHECK(run.summary.failure.empty());
   CHECK(run.summary.duration_s == Approx(2.0).margin(2e-3));
@@ -42,8 +42,8 @@ TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[c
   // the outputs are written and name every field
   const std::string dir = (std::filesystem::temp_directory_path() / "cimpc_closed_loop_test").string();
   std::filesystem::create_directories(dir);
-  io::write_walk_log_csv(dir + "/log.csv", model, run);
-  io::write_walk_summary_json(dir + "/summary.json", "stand", "hlip", run.summary);
+  control::write_walk_log_csv(dir + "/log.csv", model, run);
+  control::write_walk_summary_json(dir + "/summary.json", "stand", "hlip", run.summary);
   std::ifstream csv(dir + "/log.csv");
   std::string header;
   std::getline(csv, header);
@@ -67,23 +67,23 @@ TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[c
     CHECK(json.str().find(key) != std::string::npos);
   // the file and the console agree: the values are rounded to the decimals the console prints
   const nlohmann::json summary = nlohmann::json::parse(json.str());
-  for (const io::SummaryField& f : io::summary_fields(run.summary)) {
+  for (const control::SummaryField& f : control::summary_fields(run.summary)) {
     INFO(f.key);
     REQUIRE(summary.contains(f.key));
     const double written = summary[f.key].get<double>();
     CHECK(std::abs(written - f.value) <= 0.5 * std::pow(10.0, -f.decimals) + 1e-12);
     char text[64];
     std::snprintf(text, sizeof(text), "%.*f", f.decimals, written);
-    CHECK(io::format_summary_field(io::summary_fields(run.summary), f.key) == text);
+    CHECK(control::format_summary_field(control::summary_fields(run.summary), f.key) == text);
   }
 }
 
 TEST_CASE("closed loop: Achilles stands under the HLIP-guided CI-MPC", "[closed_loop][achilles][mpc]") {
   const Model model = achilles();
-  sim::Scenario scenario = sim::make_scenario("stand");
+  control::Scenario scenario = control::make_scenario("stand");
   scenario.duration = 0.5;
-  const sim::RunResult run = sim::run_closed_loop(model, scenario, sim::ControllerKind::kProposed,
-                                                  sim::WalkerParameters::paper_defaults());
+  const control::RunResult run = control::run_closed_loop(model, scenario, control::ControllerKind::kProposed,
+                                                  control::WalkerParameters::paper_defaults());
   CHECK_FALSE(run.summary.fell);
   CHECK(run.summary.failure.empty());
   CHECK(run.summary.duration_s == Approx(0.5).margin(2e-3));
@@ -93,34 +93,34 @@ TEST_CASE("closed loop: Achilles stands under the HLIP-guided CI-MPC", "[closed_
 }
 
 TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed_loop][errors]") {
-  CHECK_THROWS_WITH(sim::make_scenario("moonwalk"), Catch::Contains("unknown scenario 'moonwalk'"));
-  CHECK_THROWS_WITH(sim::parse_controller("pid"), Catch::Contains("unknown controller 'pid'"));
-  CHECK(sim::parse_controller("proposed") == sim::ControllerKind::kProposed);
-  CHECK(sim::parse_controller("mpc") == sim::ControllerKind::kMpc);
-  sim::Scenario s = sim::make_scenario("walk");
+  CHECK_THROWS_WITH(control::make_scenario("moonwalk"), Catch::Contains("unknown scenario 'moonwalk'"));
+  CHECK_THROWS_WITH(control::parse_controller("pid"), Catch::Contains("unknown controller 'pid'"));
+  CHECK(control::parse_controller("proposed") == control::ControllerKind::kProposed);
+  CHECK(control::parse_controller("mpc") == control::ControllerKind::kMpc);
+  control::Scenario s = control::make_scenario("walk");
   CHECK(s.command_at(0.5).vx == 0.0);
   CHECK(s.command_at(2.5).vx == Approx(0.25));
   CHECK(s.command_at(7.0).vx == Approx(0.5));
   CHECK(s.command_at(20.0).vx == 0.0);
   s.duration = -1;
   CHECK_THROWS_AS(s.validate(), ConfigError);
-  const sim::Scenario push = sim::make_scenario("push", 3);
+  const control::Scenario push = control::make_scenario("push", 3);
   REQUIRE(push.pushes.size() == 1);
   const double t0 = push.pushes[0].start;
   CHECK(std::abs(t0 - 7.0) <= 0.35);
-  CHECK(t0 != sim::make_scenario("push", 4).pushes[0].start);  // the seed draws the phase
-  CHECK(t0 == sim::make_scenario("push", 3).pushes[0].start);  // reproducibly
+  CHECK(t0 != control::make_scenario("push", 4).pushes[0].start);  // the seed draws the phase
+  CHECK(t0 == control::make_scenario("push", 3).pushes[0].start);  // reproducibly
   CHECK(push.push_force_at(t0 + 0.1, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
   CHECK(push.push_force_at(t0 + 0.3, 24).norm() == 0.0);
   // a phase sweep moves the push and keeps its force and duration
-  sim::Scenario moved = push;
+  control::Scenario moved = push;
   moved.set_push_start(6.5);
   CHECK(moved.pushes[0].start == 6.5);
   CHECK(moved.pushes[0].duration == push.pushes[0].duration);
   CHECK(moved.push_force_at(6.6, 24).segment<3>(3).isApprox(Eigen::Vector3d(50, -50, 0)));
   CHECK_THROWS_WITH(moved.set_push_start(-1.0), Catch::Contains("push start must be finite and >= 0"));
   CHECK_THROWS_WITH(moved.set_push_start(std::nan("")), Catch::Contains("push start"));
-  sim::Scenario walk = sim::make_scenario("walk");
+  control::Scenario walk = control::make_scenario("walk");
   CHECK_THROWS_WITH(walk.set_push_start(1.0), Catch::Contains("needs exactly one push, it has 0"));
   moved.pushes[0].force_W.x() = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(moved.validate(), Catch::Contains("push force is not finite"));
@@ -128,7 +128,7 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
 
 namespace {
 /// Every setting the walker reads, compared one by one (the names say which differs).
-void check_same_settings(const sim::WalkerParameters& file, const sim::WalkerParameters& code) {
+void check_same_settings(const control::WalkerParameters& file, const control::WalkerParameters& code) {
   CHECK(file.kp == code.kp);
   CHECK(file.kd == code.kd);
   CHECK((file.q_standing - code.q_standing).norm() < 1e-15);
@@ -170,13 +170,13 @@ void check_same_settings(const sim::WalkerParameters& file, const sim::WalkerPar
 
 TEST_CASE("closed loop: walker.yaml holds cimpc's defaults, paper.yaml over it the paper's", "[closed_loop][yaml]") {
   const std::string dir = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/";
-  SECTION("walker.yaml") { check_same_settings(io::load_walker_parameters(dir + "walker.yaml"), sim::WalkerParameters::defaults()); }
+  SECTION("walker.yaml") { check_same_settings(control::load_walker_parameters(dir + "walker.yaml"), control::WalkerParameters::defaults()); }
   SECTION("walker.yaml + paper.yaml") {
-    check_same_settings(io::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "paper.yaml"}),
-                        sim::WalkerParameters::paper_defaults());
+    check_same_settings(control::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "paper.yaml"}),
+                        control::WalkerParameters::paper_defaults());
   }
   // the two differ exactly where docs/walker.md#changelog says
-  const sim::WalkerParameters ours = sim::WalkerParameters::defaults(), paper = sim::WalkerParameters::paper_defaults();
+  const control::WalkerParameters ours = control::WalkerParameters::defaults(), paper = control::WalkerParameters::paper_defaults();
   CHECK(ours.mpc.time_step == 0.02);
   CHECK(paper.mpc.time_step == 0.05);
   CHECK(ours.mpc.num_steps == paper.mpc.num_steps);
@@ -194,7 +194,7 @@ TEST_CASE("closed loop: walker.yaml holds cimpc's defaults, paper.yaml over it t
 
 TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][errors]") {
   const auto read = [](const std::string& text) {
-    return io::read_walker_parameters(io::load_yaml_string(text, "walker.yaml"));
+    return control::read_walker_parameters(io::load_yaml_string(text, "walker.yaml"));
   };
   CHECK_THROWS_WITH(read("mpc:\n  num_step: 20\n"), Catch::Contains("unknown key 'num_step'"));
   CHECK_THROWS_WITH(read("pd:\n  kp_leg: [1, 2, 3]\n"), Catch::Contains("kp_leg"));
@@ -224,7 +224,7 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
     CHECK_THROWS_WITH(read(text), Catch::Contains(message));
   }
   // a partial file changes only what it names
-  const sim::WalkerParameters p = read("mpc:\n  iterations: 5\nwalker:\n  plan_turns: false\n");
+  const control::WalkerParameters p = read("mpc:\n  iterations: 5\nwalker:\n  plan_turns: false\n");
   CHECK(p.mpc.iterations == 5);
   CHECK(p.mpc.solver.max_iterations == 5);
   CHECK_FALSE(p.plan_turns);
@@ -232,15 +232,15 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   CHECK(p.gait.lagged_phase);
   CHECK_FALSE(read("hlip:\n  lagged_phase: false\n").gait.lagged_phase);
   // an overlay keeps an earlier file's terminal scaling
-  const sim::WalkerParameters first = read("mpc:\n  Qf_v_scaling: 2.0\n");
-  const sim::WalkerParameters second =
-      io::read_walker_parameters(io::load_yaml_string("mpc:\n  iterations: 4\n", "b.yaml"), first);
+  const control::WalkerParameters first = read("mpc:\n  Qf_v_scaling: 2.0\n");
+  const control::WalkerParameters second =
+      control::read_walker_parameters(io::load_yaml_string("mpc:\n  iterations: 4\n", "b.yaml"), first);
   CHECK(second.mpc.Qf_v == 2.0 * second.mpc.Qv);
   CHECK(second.mpc.iterations == 4);
 }
 
 TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[closed_loop]") {
-  const sim::Scenario wall = sim::make_scenario("wall");
+  const control::Scenario wall = control::make_scenario("wall");
   REQUIRE(wall.environment.boxes.size() == 1);
   REQUIRE(wall.controller_environment.boxes.size() == 1);
   // inner faces at y = 0.45 (simulator) and 0.40 (MPC)
@@ -249,14 +249,14 @@ TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[close
             wall.controller_environment.boxes[0].half_extents.y() == Approx(0.40));
   CHECK(wall.push_force_at(wall.pushes.at(0).start + 0.05, 24).segment<3>(3).isApprox(Eigen::Vector3d(0, 85, 0)));
   // the terrain bumps stay unknown to the MPC
-  const sim::Scenario terrain = sim::make_scenario("terrain");
-  CHECK(terrain.environment.spheres.size() == 50);  // the paper's terrain (tests/sim/scenario_test.cpp)
+  const control::Scenario terrain = control::make_scenario("terrain");
+  CHECK(terrain.environment.spheres.size() == 50);  // the paper's terrain (tests/control/scenario_test.cpp)
   CHECK(terrain.controller_environment.spheres.empty());
 }
 
 TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands first", "[closed_loop][metrics]") {
   // feet left (0, 1), right (2, 3); sphere 4 is a hand
-  sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe", "left_hand"}, 1.0, 3.0);
+  control::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe", "left_hand"}, 1.0, 3.0);
   std::vector<sim::SphereContact> contacts(5);
   hlip::HlipCommand command;
   Eigen::VectorXd v = Eigen::VectorXd::Zero(24);
@@ -278,7 +278,7 @@ TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands fi
   step({0, 1, 3}, -0.3); // right toe first, walking backward
   step({3}, 0.0);
   step({0, 3, 4}, 0.0);  // no touchdown counted at a near-zero command; a hand touches
-  sim::RunSummary s;
+  control::RunSummary s;
   metrics.summarize(s);
   CHECK(s.forward_touchdowns == 2);
   CHECK(s.heel_first_fraction == 0.5);
@@ -290,7 +290,7 @@ TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands fi
 TEST_CASE("closed loop: touchdowns are debounced: a bouncing landing counts once", "[closed_loop][metrics]") {
   // 1 ms steps; the left foot (spheres 0 heel, 1 toe) lands heel first and bounces, as feet do
   // in MuJoCo's soft contact; the right foot stands throughout
-  sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 0.0, 0.0);
+  control::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 0.0, 0.0);
   std::vector<sim::SphereContact> contacts(4);
   hlip::HlipCommand command;
   command.vx = 0.4;
@@ -314,7 +314,7 @@ TEST_CASE("closed loop: touchdowns are debounced: a bouncing landing counts once
   run(true, false, 1);
   run(false, true, 1);    // one step on the toe only, still the same landing
   run(true, true, 100);
-  sim::RunSummary s;
+  control::RunSummary s;
   metrics.summarize(s);
   CHECK(s.forward_touchdowns == 1);
   CHECK(s.heel_first_fraction == 1.0);
@@ -327,7 +327,7 @@ TEST_CASE("closed loop: touchdowns are debounced: a bouncing landing counts once
 }
 
 TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan times", "[closed_loop][metrics]") {
-  sim::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 1.0, 2.0);
+  control::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 1.0, 2.0);
   const std::vector<sim::SphereContact> contacts(4);
   hlip::HlipCommand command;
   command.vx = 0.5;
@@ -343,7 +343,7 @@ TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan 
   CHECK(metrics.last_controller_ms() == 0.0);
   for (double ms : {5.0, 1.0, 4.0, 2.0, 3.0}) metrics.add_controller_time(ms);
   CHECK(metrics.last_controller_ms() == 3.0);
-  sim::RunSummary s;
+  control::RunSummary s;
   metrics.summarize(s);
   CHECK(s.mean_abs_vx_error_hold == Approx(0.2));
   CHECK(s.rms_vx_error_hold == Approx(std::sqrt(0.05)));
@@ -357,16 +357,16 @@ TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan 
 
 TEST_CASE("closed loop: between replans the MPC controller and the metrics do not allocate", "[closed_loop][mpc][no_malloc]") {
   const Model model = achilles();
-  const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
-  sim::MpcController mpc(model, Environment::flat_ground(), params, /*standing_only=*/false);
-  const hlip::HlipCommand command = sim::make_scenario("stand").command_at(0.0);
+  const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
+  control::MpcController mpc(model, Environment::flat_ground(), params, /*standing_only=*/false);
+  const hlip::HlipCommand command = control::make_scenario("stand").command_at(0.0);
   const Eigen::VectorXd q = params.q_standing, v = Eigen::VectorXd::Zero(model.nv);
   sim::Simulator::PdTarget target{q, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv);
   CHECK(mpc.update(0.0, q, v, command, 0.0, target, tau));  // the first step plans
   std::vector<std::string> names;
   for (const auto& s : model.contact_spheres) names.push_back(s.name);
-  sim::RunMetrics metrics(names, 0.0, 1.0, 10);
+  control::RunMetrics metrics(names, 0.0, 1.0, 10);
   const std::vector<sim::SphereContact> contacts(names.size());
   tau.setZero();
   Eigen::internal::set_is_malloc_allowed(false);
@@ -381,11 +381,11 @@ TEST_CASE("closed loop: between replans the MPC controller and the metrics do no
 
 TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop][faults]") {
   const Model model = achilles();
-  const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
+  const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   // a failed solve at every 10th replan: the last good plan carries the robot through
-  sim::Scenario walk = sim::make_scenario("walk");
+  control::Scenario walk = control::make_scenario("walk");
   walk.faults.solve_failure_every = 10;
-  const sim::RunResult failing = sim::run_closed_loop(model, walk, sim::ControllerKind::kProposed, params);
+  const control::RunResult failing = control::run_closed_loop(model, walk, control::ControllerKind::kProposed, params);
   INFO(failing.summary.failure);
   CHECK_FALSE(failing.summary.fell);
   CHECK(failing.summary.duration_s == Approx(walk.duration));
@@ -394,18 +394,18 @@ TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop
   CHECK(failing.summary.state_faults == 0);
 
   // a NaN estimate for 0.1 s and a frozen one for 0.12 s while walking: detected, survived
-  sim::Scenario faulty = sim::make_scenario("walk");
+  control::Scenario faulty = control::make_scenario("walk");
   faulty.duration = 9.0;
   faulty.faults.nan_state_start = 6.0;
   faulty.faults.nan_state_end = 6.1;
   faulty.faults.stale_state_start = 7.5;
   faulty.faults.stale_state_end = 7.62;
-  for (const auto kind : {sim::ControllerKind::kProposed, sim::ControllerKind::kHlip}) {
-    const sim::RunResult run = sim::run_closed_loop(model, faulty, kind, params);
+  for (const auto kind : {control::ControllerKind::kProposed, control::ControllerKind::kHlip}) {
+    const control::RunResult run = control::run_closed_loop(model, faulty, kind, params);
     INFO(run.summary.failure);
     CHECK_FALSE(run.summary.fell);
     // NaN: the 5 replans (MPC, 50 Hz) or 100 steps (HLIP) of 0.1 s; stale: the ticks after 50 ms
-    if (kind == sim::ControllerKind::kProposed) {
+    if (kind == control::ControllerKind::kProposed) {
       CHECK(run.summary.state_faults >= 5 + 3);
       CHECK(run.summary.state_faults <= 6 + 4);
     } else {
@@ -415,9 +415,9 @@ TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop
     CHECK(run.summary.solver_failures == 0);
   }
   // and without faults nothing is counted
-  sim::Scenario stand = sim::make_scenario("stand");
+  control::Scenario stand = control::make_scenario("stand");
   stand.duration = 1.0;
-  const sim::RunResult clean = sim::run_closed_loop(model, stand, sim::ControllerKind::kProposed, params);
+  const control::RunResult clean = control::run_closed_loop(model, stand, control::ControllerKind::kProposed, params);
   CHECK(clean.summary.solver_failures == 0);
   CHECK(clean.summary.state_faults == 0);
 }

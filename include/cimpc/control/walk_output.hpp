@@ -1,7 +1,7 @@
 #pragma once
 
 // The walker's tabular outputs: log.csv (every logged step) and summary.json (the run's
-// metrics). The report page is io/report.hpp; the static figures are drawn from log.csv by
+// metrics). The report page is control/walk_report.hpp; the static figures are drawn from log.csv by
 // tools/plots/plot_run.py.
 
 #include <cmath>
@@ -16,9 +16,9 @@
 #include "cimpc/io/csv.hpp"
 #include "cimpc/io/report.hpp"
 #include "cimpc/multibody/model.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/closed_loop.hpp"
 
-namespace cimpc::io {
+namespace cimpc::control {
 
 /// One number of summary.json: its key, value, the decimals it is written with (the console
 /// line prints the same), and its unit.
@@ -31,7 +31,7 @@ struct SummaryField {
 
 /// The numeric fields of summary.json, in order. Rounded to the stated decimals in the file, so
 /// that the file and the console agree digit for digit.
-inline std::vector<SummaryField> summary_fields(const sim::RunSummary& s) {
+inline std::vector<SummaryField> summary_fields(const control::RunSummary& s) {
   return {
       {"duration_s", s.duration_s, 3, "s"},
       {"distance_m", s.distance_m, 3, "m"},
@@ -54,14 +54,14 @@ inline std::vector<SummaryField> summary_fields(const sim::RunSummary& s) {
 /// The value of a summary field as the console prints it ("%.*f" with its decimals).
 inline std::string format_summary_field(const std::vector<SummaryField>& fields, const std::string& key) {
   for (const SummaryField& f : fields)
-    if (key == f.key) return internal::report::fixed(f.value, f.decimals);
+    if (key == f.key) return io::internal::report::fixed(f.value, f.decimals);
   throw Error("summary: no field '" + key + "'");
 }
 
 /// summary.json as a JSON object: scenario, controller, simulator, fell, failure, hand_contact and the
 /// summary_fields, each rounded to its decimals (non-finite values are null).
 inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, const std::string& controller,
-                                        const sim::RunSummary& s) {
+                                        const control::RunSummary& s) {
   nlohmann::ordered_json j;
   j["scenario"] = scenario;
   j["controller"] = controller;
@@ -71,7 +71,7 @@ inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, con
   j["hand_contact"] = s.hand_contact;
   for (const SummaryField& f : summary_fields(s)) {
     if (f.decimals == 0 && std::isfinite(f.value)) j[f.key] = static_cast<long long>(std::llround(f.value));
-    else if (std::isfinite(f.value)) j[f.key] = internal::report::rounded(f.value, f.decimals);
+    else if (std::isfinite(f.value)) j[f.key] = io::internal::report::rounded(f.value, f.decimals);
     else j[f.key] = nullptr;
   }
   return j;
@@ -79,7 +79,7 @@ inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, con
 
 /// Writes summary.json (through a temporary file and a rename). Throws Error naming the path.
 inline void write_walk_summary_json(const std::string& path, const std::string& scenario,
-                                    const std::string& controller, const sim::RunSummary& s) {
+                                    const std::string& controller, const control::RunSummary& s) {
   io::write_file_atomically(path, walk_summary_json(scenario, controller, s).dump(2) + "\n");
 }
 
@@ -87,24 +87,24 @@ inline void write_walk_summary_json(const std::string& path, const std::string& 
 /// heading, contact force per sphere (world x, y, z), normal force per sphere and the
 /// controller time. Written through a temporary file and a rename, so a failed write (a full
 /// disk) leaves no truncated log; throws Error naming the path.
-inline void write_walk_log_csv(const std::string& path, const Model& model, const sim::RunResult& run) {
+inline void write_walk_log_csv(const std::string& path, const Model& model, const control::RunResult& run) {
   std::ostringstream out;
   out.precision(9);
   out << "t";
-  std::vector<std::string> q_names = coordinate_names(model, true), v_names = coordinate_names(model, false);
+  std::vector<std::string> q_names = io::coordinate_names(model, true), v_names = io::coordinate_names(model, false);
   // the floating base's coordinates are base_qw..base_z and base_wx..base_vz, whatever its joint's name
   if (model.nbodies > 1 && model.joint_type[1] == JointType::kFree) {
     const std::size_t prefix = model.joint_names[1].size() + 1;
     for (int i = 0; i < 7; ++i) q_names[static_cast<std::size_t>(i)] = "base_" + q_names[static_cast<std::size_t>(i)].substr(prefix);
     for (int i = 0; i < 6; ++i) v_names[static_cast<std::size_t>(i)] = "base_" + v_names[static_cast<std::size_t>(i)].substr(prefix);
   }
-  for (const auto& n : q_names) out << ',' << csv_field("q_" + n);
-  for (const auto& n : v_names) out << ',' << csv_field("v_" + n);
-  for (const auto& n : v_names) out << ',' << csv_field("tau_" + n);
+  for (const auto& n : q_names) out << ',' << io::csv_field("q_" + n);
+  for (const auto& n : v_names) out << ',' << io::csv_field("v_" + n);
+  for (const auto& n : v_names) out << ',' << io::csv_field("tau_" + n);
   out << ",cmd_vx,cmd_vy,cmd_wz,cmd_z0,heading";
   for (const auto& name : run.sphere_names)
-    for (const char* axis : {"_x", "_y", "_z"}) out << ',' << csv_field("f_" + name + axis);
-  for (const auto& name : run.sphere_names) out << ',' << csv_field("fn_" + name);
+    for (const char* axis : {"_x", "_y", "_z"}) out << ',' << io::csv_field("f_" + name + axis);
+  for (const auto& name : run.sphere_names) out << ',' << io::csv_field("fn_" + name);
   out << ",controller_ms\n";
   for (const auto& row : run.log) {
     out << row.t;
@@ -121,4 +121,4 @@ inline void write_walk_log_csv(const std::string& path, const Model& model, cons
   io::write_file_atomically(path, out.str());
 }
 
-}  // namespace cimpc::io
+}  // namespace cimpc::control

@@ -13,7 +13,7 @@
 #include "cimpc/hlip/hlip3d.hpp"
 #include "cimpc/multibody/model.hpp"
 
-namespace cimpc::sim {
+namespace cimpc::control {
 
 /// Command c_d = (vx, vy, wz, z0) at a time; between keyframes it is linear.
 struct CommandKeyframe {
@@ -305,4 +305,4 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
   return s;
 }
 
-}  // namespace cimpc::sim
+}  // namespace cimpc::control

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/sim/closed_loop.hpp"
+#include "cimpc/control/closed_loop.hpp"
 
 using namespace cimpc;
 
@@ -25,7 +25,7 @@ TEST_CASE("scenario: per-body mass errors keep each COM and floor the mass", "[s
   factors[2] = 1.3;
   factors[3] = -0.5;  // a negative draw: floored at 1e-4 kg
   factors[4] = 0.0;
-  const Model out = sim::perturb_link_masses(model, factors);
+  const Model out = control::perturb_link_masses(model, factors);
   for (int b = 1; b < model.nbodies; ++b) {
     INFO("body " << model.body_names[b]);
     const double m = model.inertia[b].mass;
@@ -39,14 +39,14 @@ TEST_CASE("scenario: per-body mass errors keep each COM and floor the mass", "[s
     CHECK((out.inertia[b].rotational - (expected / m) * model.inertia[b].rotational).norm() <=
           1e-12 * (1.0 + model.inertia[b].rotational.norm()));
   }
-  CHECK(sim::perturb_link_masses(model, {}).inertia[2].mass == model.inertia[2].mass);
-  CHECK_THROWS_WITH(sim::perturb_link_masses(model, {1.0, 1.0}), Catch::Contains("factors for"));
+  CHECK(control::perturb_link_masses(model, {}).inertia[2].mass == model.inertia[2].mass);
+  CHECK_THROWS_WITH(control::perturb_link_masses(model, {1.0, 1.0}), Catch::Contains("factors for"));
 }
 
 TEST_CASE("scenario: mass factors are N(1, sigma^2), independent per body", "[scenario]") {
   std::mt19937_64 rng(11);
   constexpr int kBodies = 20001;
-  const std::vector<double> f = sim::draw_link_mass_factors(kBodies, 0.2, rng);
+  const std::vector<double> f = control::draw_link_mass_factors(kBodies, 0.2, rng);
   REQUIRE(f.size() == static_cast<std::size_t>(kBodies));
   CHECK(f[0] == 1.0);
   double mean = 0, var = 0, lag = 0;
@@ -61,12 +61,12 @@ TEST_CASE("scenario: mass factors are N(1, sigma^2), independent per body", "[sc
   CHECK(std::sqrt(var) == Approx(0.2).epsilon(0.03));
   CHECK(std::abs(lag) < 0.035);  // neighbours uncorrelated
   std::mt19937_64 same(11);
-  CHECK(sim::draw_link_mass_factors(5, 0.0, same) == std::vector<double>(5, 1.0));
+  CHECK(control::draw_link_mass_factors(5, 0.0, same) == std::vector<double>(5, 1.0));
 }
 
 TEST_CASE("scenario: the terrain is the paper's 50 spheres and follows its seed", "[scenario]") {
-  const sim::Scenario a = sim::make_scenario("terrain", 1), b = sim::make_scenario("terrain", 2),
-                      a_again = sim::make_scenario("terrain", 1);
+  const control::Scenario a = control::make_scenario("terrain", 1), b = control::make_scenario("terrain", 2),
+                      a_again = control::make_scenario("terrain", 1);
   REQUIRE(a.environment.spheres.size() == 50);
   for (const Sphere& s : a.environment.spheres) {
     CHECK(s.p_WO.x() >= 1.0);
@@ -85,31 +85,31 @@ TEST_CASE("scenario: the terrain is the paper's 50 spheres and follows its seed"
 TEST_CASE("scenario: state noise on every entry, reaching the reference or the whole controller",
           "[scenario][closed_loop]") {
   const Model model = achilles_model();
-  const sim::WalkerParameters params = sim::WalkerParameters::paper_defaults();
-  sim::Scenario base = sim::make_scenario("stand");
+  const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
+  control::Scenario base = control::make_scenario("stand");
   base.duration = 0.3;
-  const auto run = [&](const sim::Scenario& s) { return sim::run_closed_loop(model, s, sim::ControllerKind::kProposed, params); };
-  const sim::RunResult clean = run(base);
+  const auto run = [&](const control::Scenario& s) { return control::run_closed_loop(model, s, control::ControllerKind::kProposed, params); };
+  const control::RunResult clean = run(base);
   REQUIRE_FALSE(clean.summary.fell);
 
   // zero noise: every reach and quaternion choice is the clean run, bit for bit
-  sim::Scenario zero = base;
+  control::Scenario zero = base;
   zero.state_noise_on_quaternion = true;
-  zero.state_noise_reach = sim::StateNoiseReach::kReferenceOnly;
-  const sim::RunResult zero_run = run(zero);
+  zero.state_noise_reach = control::StateNoiseReach::kReferenceOnly;
+  const control::RunResult zero_run = run(zero);
   REQUIRE(zero_run.log.size() == clean.log.size());
   CHECK(zero_run.log.back().q == clean.log.back().q);
 
-  sim::Scenario noisy = base;
+  control::Scenario noisy = base;
   noisy.state_noise_std = 0.01;
   noisy.state_noise_on_quaternion = true;
-  noisy.state_noise_reach = sim::StateNoiseReach::kReferenceOnly;
-  const sim::RunResult reference_only = run(noisy);
-  noisy.state_noise_reach = sim::StateNoiseReach::kWholeController;
-  const sim::RunResult whole = run(noisy);
+  noisy.state_noise_reach = control::StateNoiseReach::kReferenceOnly;
+  const control::RunResult reference_only = run(noisy);
+  noisy.state_noise_reach = control::StateNoiseReach::kWholeController;
+  const control::RunResult whole = run(noisy);
   noisy.state_noise_on_quaternion = false;
-  const sim::RunResult whole_no_quaternion = run(noisy);
-  for (const sim::RunResult* r : {&reference_only, &whole, &whole_no_quaternion}) {
+  const control::RunResult whole_no_quaternion = run(noisy);
+  for (const control::RunResult* r : {&reference_only, &whole, &whole_no_quaternion}) {
     INFO(r->summary.failure);
     REQUIRE(r->log.size() == clean.log.size());  // 1 cm of noise does not topple a standing robot
   }
@@ -120,7 +120,7 @@ TEST_CASE("scenario: state noise on every entry, reaching the reference or the w
   // and the same seed repeats the same run
   CHECK(run(noisy).log.back().q == whole_no_quaternion.log.back().q);
 
-  sim::Scenario bad = base;
+  control::Scenario bad = base;
   bad.state_noise_std = std::nan("");
   CHECK_THROWS_WITH(run(bad), Catch::Contains("state_noise_std"));
   bad = base;

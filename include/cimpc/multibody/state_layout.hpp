@@ -31,7 +31,7 @@
 /// MuJoCo's qacc is the plain time derivative of qvel; Pinocchio's free-flyer acceleration is
 /// the time derivative of its body-frame twist, hence the extra term.
 
-namespace cimpc::io {
+namespace cimpc {
 
 /// Read-only matrix argument; the scalar comes from the model (non-deduced here).
 template <typename Scalar>
@@ -40,12 +40,12 @@ using ConstRefMatrixXLayout = const Eigen::Ref<const MatrixX<std::type_identity_
 /// Foreign state layouts the converters know.
 enum class StateConvention { kMujoco, kPinocchio };
 
-}  // namespace cimpc::io
+}  // namespace cimpc
 
 namespace cimpc::internal::layout {
 
-using io::ConstRefMatrixXLayout;
-using io::StateConvention;
+using cimpc::ConstRefMatrixXLayout;
+using cimpc::StateConvention;
 
 /// Rotation R_WB of the free joint of body b, read from q stored in `convention` (or in the
 /// cimpc layout when `cimpc_layout`); throws on a non-unit or non-finite quaternion.
@@ -263,7 +263,7 @@ void q_from_other(const ModelTpl<Scalar>& model, StateConvention convention,
 
 }  // namespace cimpc::internal::layout
 
-namespace cimpc::io {
+namespace cimpc {
 
 // ----- MuJoCo: qpos = [p, Q (w,x,y,z), s], qvel = [v_WB in W, w_WB in B, sdot] -----
 // Functions named *_to_mujoco take the cimpc q; *_from_mujoco take MuJoCo's qpos.
@@ -544,4 +544,4 @@ MatrixX<Scalar> mass_matrix_from_pinocchio(const ModelTpl<Scalar>& model,
   return out;
 }
 
-}  // namespace cimpc::io
+}  // namespace cimpc

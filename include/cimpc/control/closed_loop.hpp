@@ -1,0 +1,176 @@
+#pragma once
+
+// A walking run in closed loop: scenario -> controller -> simulator, with its metrics.
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "cimpc/algorithm/kinematics.hpp"
+#include "cimpc/control/hlip_controller.hpp"
+#include "cimpc/control/mpc_controller.hpp"
+#include "cimpc/control/run_metrics.hpp"
+#include "cimpc/control/scenario.hpp"
+#include "cimpc/control/state_estimate.hpp"
+#include "cimpc/control/walker_parameters.hpp"
+#include "cimpc/control/walking_controller.hpp"
+#include "cimpc/sim/make_simulator.hpp"
+
+namespace cimpc::control {
+
+/// The controller of a kind. The MPC's model is `model` as given: it never sees the
+/// simulator's mass errors or terrain.
+inline std::unique_ptr<WalkingController> make_controller(ControllerKind kind, const Model& model,
+                                                          const Scenario& scenario,
+                                                          const WalkerParameters& params) {
+  if (kind == ControllerKind::kHlip) return std::make_unique<HlipController>(model, params);
+  return std::make_unique<MpcController>(model, scenario.controller_environment, params,
+                                         kind == ControllerKind::kMpc);
+}
+
+namespace internal {
+
+/// A log row of the simulator's state after a step.
+inline LogRow log_row(const sim::SimulatorInterface& simulator, const hlip::HlipCommand& command, double heading,
+                      double controller_ms) {
+  LogRow row;
+  row.t = simulator.time();
+  row.q = simulator.q();
+  row.v = simulator.v();
+  row.tau = simulator.applied_force();
+  row.command = command;
+  row.heading = heading;
+  row.contact_force_W.reserve(simulator.contacts().size());
+  row.contact_normal_force.reserve(simulator.contacts().size());
+  for (const auto& c : simulator.contacts()) {
+    row.contact_force_W.push_back(c.force_W);
+    row.contact_normal_force.push_back(c.normal_force);
+  }
+  row.controller_ms = controller_ms;
+  return row;
+}
+
+}  // namespace internal
+
+/// Runs a scenario in closed loop: controller -> implicit joint PD in the simulator.
+/// A fall is the torso going below fall_height or the simulator's numerical failure
+/// (SimulationError), with its cause. The controller's own failures (a failed or non-finite
+/// solve, an unusable state estimate) are counted in the summary and survived with the last
+/// good plan; any other exception is a bug and propagates.
+inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
+                                 ControllerKind controller, const WalkerParameters& params,
+                                 const std::function<void(double)>& progress = nullptr) {
+  scenario.validate();
+  CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
+  CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
+  CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
+  const std::unique_ptr<sim::SimulatorInterface> engine =
+      sim::make_simulator(perturb_link_masses(scale_link_masses(model, scenario.link_mass_scale),
+                                         scenario.link_mass_factors),
+                     scenario.environment, params.simulator);
+  sim::SimulatorInterface& simulator = *engine;
+  simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
+  const std::unique_ptr<WalkingController> ctrl = make_controller(controller, model, scenario, params);
+  const double dt = params.simulator.time_step;
+  // bounded so that the step count fits and the per-step records stay below a few GB
+  constexpr double kMaxSteps = 3.6e7;  // one hour at 0.1 ms
+  const double step_count = std::round(scenario.duration / dt);
+  if (!(step_count >= 1 && step_count <= kMaxSteps)) {
+    std::ostringstream msg;
+    msg << "run_closed_loop: " << scenario.duration << " s at time_step " << dt << " s is " << step_count
+        << " steps; a run needs 1 to " << kMaxSteps << " steps";
+    throw ConfigError(msg.str());
+  }
+  const int steps = static_cast<int>(step_count);
+  RunResult result;
+  for (const auto& s : model.contact_spheres) result.sphere_names.push_back(s.name);
+  RunMetrics metrics(result.sphere_names, scenario.hold_start, scenario.hold_end,
+                     static_cast<std::size_t>(steps));
+  const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
+  result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
+  result.replans.reserve(static_cast<std::size_t>(steps));
+  internal::StateMeasurement measurement(scenario.state_noise_std, scenario.state_noise_on_quaternion,
+                                         scenario.seed);
+  const bool noise_reaches_mpc = scenario.state_noise_reach == StateNoiseReach::kWholeController;
+  const Eigen::VectorXd q_start = simulator.q();
+  const auto wall_start = std::chrono::steady_clock::now();
+  double heading = 0.0;  // integrated commanded yaw
+  double next_log = 0;
+
+  sim::PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+  // per-step buffers, reused: the loop allocates only when it replans or logs
+  Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
+  const ControllerFaults& faults = scenario.faults;
+  ctrl->inject_solve_failures(faults.solve_failure_every);
+  double measured_at = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    const double t = simulator.time();
+    const hlip::HlipCommand command = scenario.command_at(t);
+    heading += command.wz * dt;
+    // the controller's estimate, with the scenario's injected faults: frozen (stale) or NaN
+    if (!(t >= faults.stale_state_start && t < faults.stale_state_end)) {
+      measurement.read(simulator, q_meas, v_meas);
+      measured_at = t;
+    }
+    if (t >= faults.nan_state_start && t < faults.nan_state_end) {
+      q_meas.setConstant(std::numeric_limits<double>::quiet_NaN());
+      v_meas.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    ctrl->set_measurement_time(measured_at);
+    const auto tic = std::chrono::steady_clock::now();
+    // PD targets hold the current pose unless the controller sets them (buffers reused)
+    target.q_ref = simulator.q();
+    target.v_ref.setZero();
+    scenario.push_force_at(t, tau_applied);
+    // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report.
+    // The controllers handle their own failures (they keep their last good plan); whatever
+    // else escapes update() is a bug and leaves this function, it is not a fall.
+    const Eigen::VectorXd& q_initial = noise_reaches_mpc ? q_meas : simulator.q();
+    const Eigen::VectorXd& v_initial = noise_reaches_mpc ? v_meas : simulator.v();
+    if (ctrl->update(t, q_meas, v_meas, q_initial, v_initial, command, heading, target, tau_applied)) {
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
+      metrics.add_controller_time(ms);
+      result.replans.push_back(ReplanRecord{t, ms, ctrl->last_iterations()});
+    }
+    try {
+      simulator.step(tau_applied, &target);
+    } catch (const NumericalError& e) {  // SimulationError: the simulator's numerical failure
+      result.summary.fell = true;
+      result.summary.failure = e.what();
+      break;
+    }
+    if (simulator.q()[6] < params.fall_height) {
+      result.summary.fell = true;
+      result.summary.failure = "torso origin below " + std::to_string(params.fall_height) + " m";
+      break;
+    }
+    metrics.add_step(t, command, heading, simulator.v(), simulator.contacts());
+    if (t + 1e-12 >= next_log) {
+      result.log.push_back(internal::log_row(simulator, command, heading, metrics.last_controller_ms()));
+      next_log += params.log_period;
+      if (progress) progress(simulator.time());
+    }
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  RunSummary& s = result.summary;
+  s.simulator = sim::simulator_engine_name(params.simulator.engine);
+  s.solver_failures = ctrl->solver_failures();
+  s.state_faults = ctrl->state_faults();
+  metrics.summarize(s);
+  s.duration_s = simulator.time();
+  s.distance_m = (simulator.q().segment<2>(4) - q_start.segment<2>(4)).norm();
+  s.real_time_factor = wall_s > 0 ? s.duration_s / wall_s : 0.0;
+  Data data(model);
+  forward_kinematics(model, data, simulator.q());
+  const double yaw = internal::yaw_of(data.X_WB[1].R);
+  s.final_heading_error_deg = std::abs(std::remainder(yaw - heading, 2 * M_PI)) * 180.0 / M_PI;
+  return result;
+}
+
+}  // namespace cimpc::control

@@ -1,0 +1,154 @@
+#pragma once
+
+// The contact-implicit MPC controller (proposed and CI-MPC only).
+
+#include <memory>
+#include <vector>
+#include <Eigen/Core>
+
+#include "cimpc/contact/environment.hpp"
+#include "cimpc/control/walking_controller.hpp"
+#include "cimpc/idto/trajectory_optimizer.hpp"
+
+namespace cimpc::control {
+
+/// CI-MPC (§10): every replan period IDTO tracks the reference from the measured state,
+/// warm-started from the previous plan; at every step the plan at that time gives the joints'
+/// PD target and tau* as feed-forward (§11.1). ControllerKind::kProposed and kMpc differ only
+/// in the reference: blended by alpha(phi), or the standing one (alpha = 0).
+class MpcController final : public WalkingController {
+ public:
+  /// @param environment what the MPC's contact model knows (Scenario::controller_environment)
+  /// @param standing_only the reference's alpha fixed at 0 (ControllerKind::kMpc)
+  MpcController(const Model& model, const Environment& environment, const WalkerParameters& params,
+                bool standing_only)
+      : planner_(model, params, reference_parameters(params, standing_only)),
+        environment_(environment),
+        mpc_(params.mpc),
+        plan_q_(model.nq),
+        plan_v_(model.nv),
+        plan_tau_(model.nv) {}
+
+  /// The reference generator's settings for the MPC: N + 1 knots mpc.time_step apart, turns
+  /// planned when WalkerParameters::plan_turns.
+  static hlip::ReferenceGeneratorParameters reference_parameters(const WalkerParameters& params,
+                                                                 bool standing_only) {
+    hlip::ReferenceGeneratorParameters r = params.reference;
+    r.options = hlip::ReferenceOptions();
+    r.hlip.plan_turns = params.plan_turns;
+    if (params.plan_turns) {
+      r.options.base_mode = hlip::BaseReferenceMode::kTurning;
+      r.options.base_angular_velocity = hlip::BaseAngularVelocity::kFromBaseReference;
+    }
+    r.options.num_intervals = params.mpc.num_steps;
+    r.options.dt = params.mpc.time_step;
+    if (standing_only) r.options.alpha_override = 0.0;
+    return r;
+  }
+
+  using WalkingController::update;
+  bool update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
+              const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading,
+              sim::PdTarget& target, Eigen::Ref<Eigen::VectorXd> tau) override {
+    bool replan = t + 1e-9 >= next_replan_;
+    if (replan) {
+      next_replan_ += mpc_.replan_period;
+      if (!state_usable(t, q, v, q_initial, v_initial)) {
+        ++state_faults_;
+        replan = false;
+      } else if (injected_failure() || !try_replan(t, q, v, q_initial, v_initial, command, heading)) {
+        ++solver_failures_;
+      }
+    }
+    // no good plan yet: the targets hold the current pose, with no feed-forward
+    if (!has_plan_) return replan;
+    const Model& model = planner_.model();
+    idto::interpolate_solution(model, solution_, mpc_.time_step, t - t_solve_, plan_q_, plan_v_,
+                               plan_tau_);
+    target.q_ref.tail(model.nq - 7) = plan_q_.tail(model.nq - 7);
+    target.v_ref.tail(model.nv - 6) = plan_v_.tail(model.nv - 6);
+    tau.tail(model.nv - 6) += plan_tau_.tail(model.nv - 6);
+    return replan;
+  }
+
+  int last_iterations() const override { return stats_.num_iterations; }
+
+ private:
+  // One replan: the reference, then the solve into candidate_, kept only when it succeeded and
+  // is finite; otherwise the last good plan stays (shifted in time: it is read at t - t_solve_).
+  bool try_replan(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& q_initial,
+                  const Eigen::VectorXd& v_initial, const hlip::HlipCommand& command, double heading) {
+    try {
+      const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
+      solve(q_initial, v_initial, ref.reference.q, ref.reference.v, t);
+    } catch (const Error&) {
+      return false;
+    }
+    const auto finite = [](const std::vector<Eigen::VectorXd>& xs) {
+      for (const Eigen::VectorXd& x : xs)
+        if (!x.allFinite()) return false;
+      return true;
+    };
+    if (!finite(candidate_.q) || !finite(candidate_.v) || !finite(candidate_.tau)) return false;
+    std::swap(solution_, candidate_);
+    t_solve_ = t;
+    has_plan_ = true;
+    return true;
+  }
+
+  /// The first solve builds the optimizer; it starts from the reference until a plan exists,
+  /// then from the last good plan at (now - its solve time) + k dt.
+  void solve(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             const std::vector<Eigen::VectorXd>& q_nom, const std::vector<Eigen::VectorXd>& v_nom,
+             double now) {
+    const Model& model = planner_.model();
+    const int N = mpc_.num_steps;
+    std::vector<Eigen::VectorXd> guess(N + 1);
+    if (!optimizer_) {
+      idto::ProblemDefinition problem;
+      problem.num_steps = N;
+      problem.time_step = mpc_.time_step;
+      problem.q_init = q;
+      problem.v_init = v;
+      problem.q_nom = q_nom;
+      problem.v_nom = v_nom;
+      problem.Qq = mpc_.Qq;
+      problem.Qv = mpc_.Qv;
+      problem.R = mpc_.R;
+      problem.Qf_q = mpc_.Qf_q;
+      problem.Qf_v = mpc_.Qf_v;
+      idto::SolverParameters solver = mpc_.solver;
+      solver.max_iterations = mpc_.iterations;
+      optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, solver);
+    } else {
+      optimizer_->set_initial_state(q, v);
+      optimizer_->set_nominal(q_nom, v_nom);
+    }
+    if (!has_plan_) {
+      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
+    } else {
+      Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
+      for (int k = 0; k <= N; ++k) {
+        guess[k].resize(model.nq);
+        idto::interpolate_solution(model, solution_, mpc_.time_step,
+                                   now - t_solve_ + k * mpc_.time_step, guess[k], v_tmp, tau_tmp);
+      }
+    }
+    guess[0] = q;
+    optimizer_->set_initial_guess(guess);
+    optimizer_->solve(candidate_, stats_);
+  }
+
+  HlipReferencePlanner planner_;
+  Environment environment_;
+  MpcParameters mpc_;
+  std::unique_ptr<idto::TrajectoryOptimizer> optimizer_;  ///< built at the first solve
+  idto::Solution solution_;   ///< the last good plan, solved at t_solve_
+  idto::Solution candidate_;  ///< the solve in progress
+  bool has_plan_ = false;
+  idto::SolverStats stats_;
+  double next_replan_ = 0.0, t_solve_ = 0.0;
+  Eigen::VectorXd plan_q_, plan_v_, plan_tau_;  ///< the plan at the current step
+};
+
+}  // namespace cimpc::control
