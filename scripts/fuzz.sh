@@ -3,7 +3,7 @@
 # starting from its seed corpus: the examples the reader is meant for plus
 # tests/fuzz/corpus/<target>/ (where every finding goes as a regression input).
 #
-#   bash scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: urdf yaml walker trajopt environment
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: urdf yaml walker trajopt environment biped
 #   bash scripts/fuzz.sh --runs N [TARGET...]       N executions per target instead (a campaign)
 #
 # Exits non-zero on a crash, a hang (-timeout=10 s), a leak or a sanitizer report; libFuzzer
@@ -22,7 +22,7 @@ else
   shift || true
 fi
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(urdf yaml walker trajopt environment)
+[[ ${#targets[@]} -gt 0 ]] || targets=(urdf yaml walker trajopt environment biped)
 build="${CIMPC_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 # Debian's clang ships libFuzzer and the sanitizer runtimes
 if ! command -v clang++ >/dev/null; then
@@ -40,7 +40,9 @@ cmake --build "$build" -j "${CIMPC_JOBS:-2}" --target "${targets[@]/#/cimpc_fuzz
 seeds() {  # the examples each reader is meant for
   case "$1" in
     urdf) echo "$root"/examples/achilles/achilles.urdf "$root"/examples/trajopt/*.urdf ;;
-    yaml|walker) echo "$root"/examples/achilles/*.yaml ;;
+    yaml) echo "$root"/examples/achilles/*.yaml ;;
+    walker) echo "$root"/examples/achilles/walker.yaml "$root"/examples/achilles/paper.yaml ;;
+    biped) echo "$root"/examples/achilles/achilles.yaml ;;
     trajopt) echo "$root"/examples/trajopt/*.yaml ;;
     environment) ;;
   esac

@@ -21,7 +21,7 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DCIMPC_BUILD_TESTS=OFF \
 cmake --build "$build_dir" -j "$jobs" --target achilles_walk
 
 walker="$(cd "$build_dir" && pwd)/examples/achilles/achilles_walk"
-# Relative paths in the arguments (--out, --config, --urdf) are the caller's.
+# Relative paths in the arguments (--out, --config, --robot, --urdf) are the caller's.
 cd "$caller_dir"
 # The output folder, as achilles_walk will see it (its default is achilles_out).
 out_dir=achilles_out

@@ -7,8 +7,8 @@ else()
   message(FATAL_ERROR "achilles_walk needs CLI11 (Debian package libcli11-dev)")
 endif()
 target_compile_definitions(achilles_walk PRIVATE
-  CIMPC_ACHILLES_URDF="${CMAKE_CURRENT_SOURCE_DIR}/achilles.urdf"
-  # holds walker.yaml, the paper's settings
+  # holds achilles.yaml (the robot description, naming achilles.urdf), walker.yaml (cimpc's
+  # settings) and paper.yaml (the paper's)
   CIMPC_ACHILLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   # the page bundle (three.js, uPlot, the page) that report.html inlines (tools/report/build.sh, run by
   # scripts/setup.sh); may be missing when node/npm are not installed

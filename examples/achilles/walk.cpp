@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cimpc/control/walk_report.hpp"
+#include "cimpc/io/biped_yaml.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/control/walk_output.hpp"
 #include "cimpc/control/walker_yaml.hpp"
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
                "DIR/summary.json and DIR/report.html (3-D replay and plots, opens offline)."};
   app.get_formatter()->column_width(34);
   std::string scenario_name = "walk", controller_name = "proposed", out_dir = "achilles_out";
-  std::string urdf = CIMPC_ACHILLES_URDF;
+  std::string robot = std::string(CIMPC_ACHILLES_DIR) + "/achilles.yaml", urdf;
   std::vector<std::string> configs;
   std::optional<double> duration, push_time;
   std::optional<std::string> simulator_name;
@@ -44,7 +45,9 @@ int main(int argc, char** argv) {
                  std::string("builtin or mujoco (default: the settings' simulator.engine, builtin)") +
                      (cimpc::sim::mujoco_available() ? "" : "; this build has no MuJoCo"));
   app.add_option("--out", out_dir, "output directory (created if missing)")->capture_default_str();
-  app.add_option("--urdf", urdf, "robot description")->capture_default_str();
+  app.add_option("--robot", robot, "biped description YAML (docs/walker.md#robot-description)")
+      ->capture_default_str();
+  app.add_option("--urdf", urdf, "robot model (default: the description's urdf)");
   app.add_option("--config", configs,
                  "settings YAML, repeatable: each file overlays the previous ones (every key is "
                  "optional). Default: " CIMPC_ACHILLES_DIR "/walker.yaml");
@@ -62,7 +65,16 @@ int main(int argc, char** argv) {
       throw cimpc::ConfigError("--duration must be in (0, 3600] s, got " + number(*duration));
     if (push_time && !(*push_time >= 0 && std::isfinite(*push_time)))
       throw cimpc::ConfigError("--push-time must be a finite time >= 0 s, got " + number(*push_time));
+    cimpc::BipedDescription description = cimpc::io::load_biped_description(robot);
+    if (urdf.empty()) urdf = description.urdf;
+    if (urdf.empty()) throw cimpc::ConfigError(robot + ": names no urdf; pass --urdf");
     const cimpc::Model model = cimpc::io::load_urdf(urdf);
+    try {
+      cimpc::resolve_biped(model, description);
+      cimpc::control::check_walker_layout(model, description);
+    } catch (const cimpc::ConfigError& e) {
+      throw cimpc::ConfigError(urdf + " does not match " + robot + ": " + e.what());
+    }
     cimpc::control::Scenario scenario = cimpc::control::make_scenario(scenario_name, seed);
     if (duration) scenario.duration = *duration;
     if (push_time) scenario.set_push_start(*push_time);

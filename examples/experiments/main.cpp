@@ -27,6 +27,7 @@
 
 #include "aggregate.hpp"
 #include "cimpc/experiment/runner.hpp"
+#include "cimpc/io/biped_yaml.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/control/walker_yaml.hpp"
 #include "cimpc/control/closed_loop.hpp"
@@ -174,6 +175,15 @@ cimpc::control::ControllerKind controller_kind(const std::string& name) { return
 int run_experiments(RunConfig c) {
   if (c.configs.empty()) c.configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
   const cimpc::Model model = cimpc::io::load_urdf(c.urdf);
+  {  // the controllers' joint layout, checked by name (docs/walker.md#robot-description)
+    const std::string robot = std::string(CIMPC_ACHILLES_DIR) + "/achilles.yaml";
+    try {
+      const cimpc::BipedDescription description = cimpc::io::load_biped_description(robot, model);
+      cimpc::control::check_walker_layout(model, description);
+    } catch (const cimpc::ConfigError& e) {
+      throw cimpc::ConfigError(c.urdf + " does not match " + std::string(e.what()));
+    }
+  }
   cimpc::control::WalkerParameters params = cimpc::control::load_walker_parameters(c.configs);
   if (c.simulator) {
     params.simulator.engine = cimpc::sim::parse_simulator_engine(*c.simulator);

@@ -18,6 +18,17 @@ printf 'simulator:\n  time_step: 1\n' > "$work/dt.yaml"
 printf 'simulator:\n  engine: drake\n' > "$work/engine.yaml"
 printf 'q_standing: [1, 0, 0, 0, 0, 0, -0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n' > "$work/under_floor.yaml"
 mkdir -p "$work/a_directory"
+# a robot that does not match its description (docs/walker.md#robot-description)
+achilles="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../examples/achilles" && pwd)"
+sed 's/type="revolute"/type="prismatic"/; /left_elbow_pitch_joint" type=/!{s/type="prismatic"/type="revolute"/}' \
+  "$achilles/achilles.urdf" > "$work/prismatic.urdf"
+sed -e "s|^urdf: .*|urdf: $achilles/achilles.urdf|" \
+  -e 's/\[left_hip_yaw_joint, left_hip_roll_joint,/[left_hip_roll_joint, left_hip_yaw_joint,/' \
+  "$achilles/achilles.yaml" > "$work/reordered.yaml"
+grep -q 'left_elbow_pitch_joint" type="prismatic"' "$work/prismatic.urdf" &&
+  [[ $(grep -c 'type="prismatic"' "$work/prismatic.urdf") == 1 ]] &&
+  grep -q '\[left_hip_roll_joint, left_hip_yaw_joint,' "$work/reordered.yaml" ||
+  { echo "FAIL: the test's robot files were not made"; exit 1; }
 
 # args | expected message (grep -F)
 cases=(
@@ -32,6 +43,9 @@ cases=(
   "--config $work/a_directory|a_directory: is a directory, not a YAML file"
   "--config $work/missing.yaml|missing.yaml: cannot open YAML file: no such file"
   "--urdf $work/a_directory|a_directory: is a directory, not a URDF file"
+  "--robot $work/a_directory|a_directory: is a directory, not a YAML file"
+  "--urdf $work/prismatic.urdf|left arm: joint 'left_elbow_pitch_joint' is prismatic, expected revolute"
+  "--robot $work/reordered.yaml|joint 'left_hip_roll_joint' is at v 7, expected 6"
   "--config $work/fall.yaml|'walker.fall_height' must be in [0, 10], got -1e+09"
   "--config $work/ux.yaml|'hlip.ux_max' must be in (0, 5], got -1"
   "--config $work/apex.yaml|'hlip.z_apex' must be in [0, 0.5], got -0.1"

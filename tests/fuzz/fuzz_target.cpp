@@ -6,6 +6,8 @@
 //   4 trajopt      io::read_trajopt                  (trajectory problem YAML; URDF paths
 //                                                     resolve in examples/trajopt)
 //   5 environment  io::read_environment              (environment YAML)
+//   6 biped        io::read_biped_description, then resolve_biped against Achilles
+//                                                    (robot description YAML)
 // A cimpc::Error is the expected answer to bad input; anything else (another exception, a
 // crash, a hang, a sanitizer report) is a finding.
 
@@ -13,6 +15,7 @@
 #include <cstdint>
 #include <string>
 
+#include "cimpc/io/biped_yaml.hpp"
 #include "cimpc/io/environment_yaml.hpp"
 #include "cimpc/io/trajopt_yaml.hpp"
 #include "cimpc/io/urdf.hpp"
@@ -57,8 +60,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)cimpc::io::read_trajopt(cimpc::io::load_yaml_string(text, CIMPC_FUZZ_TRAJOPT_DIR "/fuzz.yaml"));
 #elif CIMPC_FUZZ_TARGET == 5
     (void)cimpc::io::read_environment(cimpc::io::load_yaml_string(text, "fuzz.yaml"));
+#elif CIMPC_FUZZ_TARGET == 6
+    static const cimpc::Model achilles = cimpc::io::load_urdf(CIMPC_FUZZ_ACHILLES_URDF);
+    cimpc::BipedDescription description =
+        cimpc::io::read_biped_description(cimpc::io::load_yaml_string(text, "fuzz.yaml"));
+    cimpc::resolve_biped(achilles, description);
 #else
-#error "CIMPC_FUZZ_TARGET must be 1..5"
+#error "CIMPC_FUZZ_TARGET must be 1..6"
 #endif
   } catch (const cimpc::Error&) {
     // the expected answer to bad input

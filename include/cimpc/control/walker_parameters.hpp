@@ -9,6 +9,8 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/idto/solver_parameters.hpp"
+#include "cimpc/multibody/biped_description.hpp"
+#include "cimpc/multibody/model.hpp"
 #include "cimpc/sim/simulator_interface.hpp"
 
 namespace cimpc::control {
@@ -157,5 +159,50 @@ struct WalkerParameters {
     return p;
   }
 };
+
+/// Whether the controllers can drive a robot of this description: until they read the
+/// description, they are written for Achilles' layout, with the legs' joints at
+/// v = 6..10 and 15..19, the arms' at 11..14 and 20..23 (nq = 25, nv = 24), feet at the frames
+/// "left_foot" and "right_foot", and the metrics reading each sphere's side and role from its
+/// name ("left*", "*heel*", "*toe*", otherwise a hand). A URDF whose joints are reordered, or
+/// whose elbow is prismatic, is a named error here instead of a robot falling at t = 0.
+/// @param description resolved against model (resolve_biped)
+/// @throws ConfigError naming the first mismatch
+inline void check_walker_layout(const Model& model, const BipedDescription& description) {
+  const auto fail = [&](const std::string& what) {
+    throw ConfigError("the walking controllers need Achilles' joint layout (legs at v 6-10 and 15-19, arms at "
+                      "11-14 and 20-23): " + what);
+  };
+  if (model.nq != 25 || model.nv != 24)
+    fail("the model has nq = " + std::to_string(model.nq) + ", nv = " + std::to_string(model.nv) +
+         ", expected 25 and 24");
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const BipedSideDescription& d = description.side(side);
+    const int first = 6 + 9 * static_cast<int>(side);
+    const auto check = [&](const std::vector<std::string>& joints, const std::vector<int>& v, int start,
+                           int count, const char* limb) {
+      if (static_cast<int>(joints.size()) != count)
+        fail(std::string(side_name(side)) + " " + limb + ": " + std::to_string(joints.size()) + " joints, expected " +
+             std::to_string(count));
+      for (int k = 0; k < count; ++k)
+        if (v[static_cast<std::size_t>(k)] != start + k)
+          fail("joint '" + joints[static_cast<std::size_t>(k)] + "' is at v " + std::to_string(v[static_cast<std::size_t>(k)]) +
+               ", expected " + std::to_string(start + k) + " (are the URDF's joints in another order?)");
+    };
+    check(d.leg_joints, d.leg_v, first, 5, "leg");
+    check(d.arm_joints, d.arm_v, first + 5, 4, "arm");
+    const std::string foot = std::string(side_name(side)) + "_foot";
+    if (d.foot_frame != foot) fail(std::string(side_name(side)) + " foot frame '" + d.foot_frame + "', expected '" + foot + "'");
+  }
+  for (const SphereRoleEntry& e : description.spheres) {
+    const bool left = e.sphere.rfind("left", 0) == 0;
+    const SphereRole by_name = e.sphere.find("heel") != std::string::npos  ? SphereRole::kHeel
+                               : e.sphere.find("toe") != std::string::npos ? SphereRole::kToe
+                                                                           : SphereRole::kHand;
+    if (left != (e.side == Side::kLeft) || by_name != e.role)
+      fail("contact sphere '" + e.sphere + "' is described as " + side_name(e.side) + " " + sphere_role_name(e.role) +
+           ", but the metrics read " + (left ? "left " : "right ") + sphere_role_name(by_name) + " from its name");
+  }
+}
 
 }  // namespace cimpc::control

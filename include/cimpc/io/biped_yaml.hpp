@@ -1,0 +1,93 @@
+#pragma once
+
+// Reads a biped description file (docs/walker.md#robot-description), e.g.
+// examples/achilles/achilles.yaml:
+//
+//   name: achilles
+//   urdf: achilles.urdf                 # relative to this file
+//   legs:                               # hip yaw, hip roll, hip pitch, knee, ankle pitch
+//     left:  {joints: [...], foot: left_foot}
+//     right: {joints: [...], foot: right_foot}
+//   arms:                               # optional
+//     left: [...]
+//     right: [...]
+//   contact_spheres:                    # every sphere of the model: its side and role
+//     left_foot_heel: {side: left, role: heel}
+//
+// The names are checked against a model by resolve_biped (multibody/biped_description.hpp).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cimpc/io/trajopt_yaml.hpp"
+#include "cimpc/io/yaml.hpp"
+#include "cimpc/multibody/biped_description.hpp"
+
+namespace cimpc::io {
+
+namespace internal::biped_yaml {
+
+inline std::vector<std::string> names(const YamlNode& node) {
+  if (!node.is_sequence()) node.fail("must be a list of joint names");
+  std::vector<std::string> out;
+  for (const YamlNode& item : node.as_list()) out.push_back(item.as<std::string>());
+  return out;
+}
+
+}  // namespace internal::biped_yaml
+
+/// @throws YamlError naming file, line and key
+inline BipedDescription read_biped_description(const YamlNode& root) {
+  using internal::biped_yaml::names;
+  const YamlMap top = root.as_map({"name", "urdf", "legs", "arms", "contact_spheres"});
+  BipedDescription d;
+  d.name = top.get<std::string>("name", "");
+  if (top.has("urdf")) d.urdf = cimpc::internal::trajopt::resolve_path(root.file(), top.get<std::string>("urdf"));
+  const YamlMap legs = top.at("legs").as_map({"left", "right"});
+  std::optional<YamlMap> arms;
+  if (top.has("arms")) arms = top.at("arms").as_map({"left", "right"});
+  for (const Side s : {Side::kLeft, Side::kRight}) {
+    const std::string side = side_name(s);
+    BipedSideDescription& out = d.sides[static_cast<std::size_t>(s)];
+    const YamlMap leg = legs.at(side).as_map({"joints", "foot"});
+    out.leg_joints = names(leg.at("joints"));
+    if (static_cast<int>(out.leg_joints.size()) != kBipedLegJoints)
+      leg.fail("joints", "has " + std::to_string(out.leg_joints.size()) + " names, expected " +
+                             std::to_string(kBipedLegJoints) + " (hip yaw, hip roll, hip pitch, knee, ankle pitch)");
+    out.foot_frame = leg.get<std::string>("foot");
+    if (arms && arms->has(side)) out.arm_joints = names(arms->at(side));
+  }
+  const YamlNode spheres = top.at("contact_spheres");
+  if (!spheres.is_map()) spheres.fail("must map each contact sphere to {side, role}");
+  for (auto it = spheres.raw().begin(); it != spheres.raw().end(); ++it) {
+    const std::string sphere = it->first.Scalar();
+    const YamlMap entry = spheres.child(it->second, spheres.path() + "." + sphere).as_map({"side", "role"});
+    SphereRoleEntry e;
+    e.sphere = sphere;
+    e.side = entry.get_enum<Side>("side", {{"left", Side::kLeft}, {"right", Side::kRight}});
+    e.role = entry.get_enum<SphereRole>(
+        "role", {{"heel", SphereRole::kHeel}, {"toe", SphereRole::kToe}, {"hand", SphereRole::kHand}});
+    d.spheres.push_back(e);
+  }
+  return d;
+}
+
+inline BipedDescription load_biped_description(const std::string& path) {
+  return read_biped_description(load_yaml_file(path));
+}
+
+/// Loads a description and resolves it against `model` (every name checked).
+/// @throws YamlError for a malformed file, ConfigError (naming the file) for a name that does
+///         not match the model
+inline BipedDescription load_biped_description(const std::string& path, const Model& model) {
+  BipedDescription d = load_biped_description(path);
+  try {
+    resolve_biped(model, d);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+  return d;
+}
+
+}  // namespace cimpc::io
