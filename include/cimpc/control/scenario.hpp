@@ -224,7 +224,7 @@ inline CommandKeyframe keyframe(double t, double vx, double vy = 0.0, double wz 
 }
 }  // namespace internal
 
-/// The scenarios of the walker (issue protocol; hlip-reference.md §13):
+/// The scenarios of the walker (docs/experiments.md):
 ///   stand    zero command for `duration`
 ///   walk     stand 1 s, ramp vx to 0.5 m/s over 3 s, hold 6 s, ramp down over 4 s, stand
 ///   backward the same profile at -0.3 m/s
@@ -240,7 +240,7 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
   s.name = name;
   s.seed = seed;
   // push times vary by up to one step either way, so that the gait phase at the push is drawn
-  // (hlip-reference.md §13.3, §13.8: t0 + U(-T_SSP, T_SSP))
+  // (docs/experiments.md: t0 + U(-T_SSP, T_SSP))
   std::mt19937 phase_rng(seed);
   std::uniform_real_distribution<double> push_offset(-0.35, 0.35);
   if (name == "stand") {

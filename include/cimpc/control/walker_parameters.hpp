@@ -15,7 +15,7 @@
 
 namespace cimpc::control {
 
-/// Which controller closes the loop (hlip-reference.md §12).
+/// Which controller closes the loop (docs/walker.md#controllers).
 enum class ControllerKind {
   kHlip,      ///< HLIP-only baseline: the reference of knot 0 tracked by joint PD, no feed-forward
   kProposed,  ///< HLIP reference blended with standing, tracked by the CI-MPC (IDTO) at 50 Hz
@@ -29,7 +29,7 @@ inline ControllerKind parse_controller(const std::string& name) {
   throw ConfigError("unknown controller '" + excerpt(name) + "' (expected hlip, proposed or mpc)");
 }
 
-/// The CI-MPC set-up of hlip-reference.md §10 (weights of the paper's Table III).
+/// The CI-MPC set-up (docs/walker.md#controllers; weights of the paper's Table III).
 struct MpcParameters {
   int num_steps = 25;            ///< N (the issue's and the paper table's value; as coded 20)
   double time_step = 0.05;       ///< [s]
@@ -86,7 +86,7 @@ struct MpcParameters {
 /// Settings of the closed loop on Achilles (defaults: paper-config.yaml, written here).
 struct WalkerParameters {
   sim::SimulatorParameters simulator;
-  /// joint PD gains per velocity index (hlip-reference.md §11.1)
+  /// joint PD gains per velocity index (docs/walker.md#controllers)
   Eigen::VectorXd kp, kd;
   Eigen::VectorXd q_standing;  ///< q0, size 25
   hlip::ReferenceGeneratorParameters reference;

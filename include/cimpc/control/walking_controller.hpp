@@ -23,7 +23,7 @@ inline double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0,
 }  // namespace internal
 
 /// The HLIP side both controllers share: feet and COM from the measured state, the gait clock,
-/// the heading hold and the whole-body reference (hlip-reference.md §1 steps 4-6). The clock and
+/// the heading hold and the whole-body reference (docs/walker.md#controllers; paper §III). The clock and
 /// the previous leg angles carry over between calls, so call it once per controller tick.
 class HlipReferencePlanner {
  public:
@@ -75,7 +75,7 @@ class HlipReferencePlanner {
 
 /// What run_closed_loop asks of a controller at every simulator step: read the measured state
 /// and the command, replan when due, and set the step's joint PD target and feed-forward (the
-/// simulator's implicit PD does the tracking, hlip-reference.md §11.1).
+/// simulator's implicit PD does the tracking, docs/walker.md#controllers).
 class WalkingController {
  public:
   virtual ~WalkingController() = default;
