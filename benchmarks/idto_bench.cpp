@@ -28,6 +28,7 @@
 
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/control/closed_loop.hpp"
+#include "cimpc/io/biped_yaml.hpp"
 #include "fixture.hpp"
 #include "test_utils/achilles_problem.hpp"
 
@@ -95,11 +96,18 @@ idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod deri
 
 idto::ProblemDefinition mpc_problem(const control::MpcParameters& mpc) {
   idto::ProblemDefinition p = walking_problem(mpc.num_steps, mpc.time_step);
-  p.Qq = mpc.Qq;
-  p.Qv = mpc.Qv;
-  p.R = mpc.R;
-  p.Qf_q = mpc.Qf_q;
-  p.Qf_v = mpc.Qf_v;
+  // the weights by role, expanded for Achilles as the controller does
+  static const BipedDescription description = [] {
+    BipedDescription d = io::load_biped_description(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.yaml");
+    resolve_biped(bench::achilles().model, d);
+    return d;
+  }();
+  const control::MpcParameters::Weights w = mpc.weights(bench::achilles().model, description);
+  p.Qq = w.Qq;
+  p.Qv = w.Qv;
+  p.R = w.R;
+  p.Qf_q = w.Qf_q;
+  p.Qf_v = w.Qf_v;
   return p;
 }
 

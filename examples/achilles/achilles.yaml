@@ -22,3 +22,22 @@ contact_spheres:
   right_foot_toe: {side: right, role: toe}
   right_foot_heel: {side: right, role: heel}
   right_hand: {side: right, role: hand}
+# The standing configuration every walk starts from and the MPC's standing reference returns to
+# (the paper's, rounded to 1e-4): base pitched 0.0062 rad at 0.9501 m, knees bent; joints not
+# named are at 0.
+standing:
+  base_position: [0.0, 0.0, 0.9501]     # [m]
+  base_quaternion: [1.0, 0.0, 0.0031, 0.0]  # w x y z, normalized on reading
+  joints:                               # [rad]
+    left_hip_roll_joint: -0.0002
+    left_hip_pitch_joint: -0.4752
+    left_knee_pitch_joint: 1.0012
+    left_ankle_pitch_joint: -0.5245
+    left_shoulder_pitch_joint: 0.0001
+    right_hip_roll_joint: 0.0002
+    right_hip_pitch_joint: -0.4752
+    right_knee_pitch_joint: 1.0012
+    right_ankle_pitch_joint: -0.5245
+    right_shoulder_pitch_joint: 0.0001
+# The HLIP's COM point: a marker fixed to the torso at (-0.001, 0, -0.28) m.
+com_frame: static_com

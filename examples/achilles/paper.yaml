@@ -5,18 +5,22 @@
 # A test checks that walker.yaml + this file equal WalkerParameters::paper_defaults().
 mpc:
   time_step: 0.05           # [s] N = 25 knots: a 1.25 s horizon
-  # per velocity coordinate: base rotation (3), base position (3), left leg (5), left arm (4),
-  # right leg (5), right arm (4). The paper's 4.0 on the four quaternion entries acts on the
-  # rotation vector as 4 / 4 = 1.0.
-  Qq: [1.0, 1.0, 1.0,  1.0, 1.0, 1.0,
-       0.4, 0.4, 0.4, 0.3, 0.8,  0.1, 0.1, 0.01, 0.01,
-       0.4, 0.4, 0.4, 0.3, 0.8,  0.1, 0.1, 0.01, 0.01]
-  Qv: [0.4, 0.4, 0.4,  0.1, 0.1, 0.1,
-       0.03, 0.03, 0.03, 0.03, 0.08,  0.01, 0.01, 0.001, 0.003,
-       0.03, 0.03, 0.03, 0.03, 0.08,  0.01, 0.01, 0.001, 0.003]
-  R: [100, 100, 100,  100, 100, 100,
-      0.001, 0.001, 0.001, 0.001, 0.0005,  0.005, 0.005, 0.005, 0.005,
-      0.001, 0.001, 0.001, 0.001, 0.0005,  0.005, 0.005, 0.005, 0.005]
+  # the paper's 4.0 on the four quaternion entries acts on the rotation vector as 4 / 4 = 1.0
+  Qq:
+    base_rotation: 1.0
+    base_position: 1.0
+    legs: {hip_yaw: 0.4, hip_roll: 0.4, hip_pitch: 0.4, knee: 0.3, ankle_pitch: 0.8}
+    arms: [0.1, 0.1, 0.01, 0.01]
+  Qv:
+    base_rotation: 0.4
+    base_position: 0.1
+    legs: {hip_yaw: 0.03, hip_roll: 0.03, hip_pitch: 0.03, knee: 0.03, ankle_pitch: 0.08}
+    arms: [0.01, 0.01, 0.001, 0.003]
+  R:
+    base_rotation: 100
+    base_position: 100
+    legs: {hip_yaw: 0.001, hip_roll: 0.001, hip_pitch: 0.001, knee: 0.001, ankle_pitch: 0.0005}
+    arms: 0.005
   solver:
     contact:
       smoothing: 0.008      # [m]

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -65,16 +66,18 @@ int main(int argc, char** argv) {
       throw cimpc::ConfigError("--duration must be in (0, 3600] s, got " + number(*duration));
     if (push_time && !(*push_time >= 0 && std::isfinite(*push_time)))
       throw cimpc::ConfigError("--push-time must be a finite time >= 0 s, got " + number(*push_time));
-    cimpc::BipedDescription description = cimpc::io::load_biped_description(robot);
+    const cimpc::BipedDescription description = cimpc::io::load_biped_description(robot);
     if (urdf.empty()) urdf = description.urdf;
     if (urdf.empty()) throw cimpc::ConfigError(robot + ": names no urdf; pass --urdf");
-    const cimpc::Model model = cimpc::io::load_urdf(urdf);
-    try {
-      cimpc::resolve_biped(model, description);
-      cimpc::control::check_walker_layout(model, description);
-    } catch (const cimpc::ConfigError& e) {
-      throw cimpc::ConfigError(urdf + " does not match " + robot + ": " + e.what());
-    }
+    const cimpc::control::Biped biped = [&] {
+      cimpc::Model loaded = cimpc::io::load_urdf(urdf);
+      try {
+        return cimpc::control::make_biped(std::move(loaded), description);
+      } catch (const cimpc::ConfigError& e) {
+        throw cimpc::ConfigError(urdf + " does not match " + robot + ": " + e.what());
+      }
+    }();
+    const cimpc::Model& model = biped.model;
     cimpc::control::Scenario scenario = cimpc::control::make_scenario(scenario_name, seed);
     if (duration) scenario.duration = *duration;
     if (push_time) scenario.set_push_start(*push_time);
@@ -103,7 +106,7 @@ int main(int argc, char** argv) {
                    scenario_name.c_str(), controller_name.c_str(), t, scenario.duration, percent);
     };
     const cimpc::control::RunResult run =
-        cimpc::control::run_closed_loop(model, scenario, controller, params, progress);
+        cimpc::control::run_closed_loop(biped, scenario, controller, params, progress);
     if (!quiet && terminal) std::fprintf(stderr, "\n");
     // a run that stopped in its first step has nothing to show: say why, write nothing
     if (run.log.empty())

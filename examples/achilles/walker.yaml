@@ -25,36 +25,43 @@ simulator:                  # the physics engine (its own contact model, not the
     elliptic_cone: true     # Coulomb disc, as the built-in
     joint_limits: false     # as the built-in engine and the controller
 
+# Per-joint settings are written by role (docs/walker.md#per-joint-settings): legs by joint
+# (hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, the same on both sides), arms as one value or
+# one per arm joint of the robot's description, `joints: {name: value}` by name over these; a
+# list with one value per velocity coordinate is accepted too. The robot itself (its standing
+# configuration, legs and arms) is in its description, achilles.yaml.
 pd:                         # joint PD at the simulator rate, on the MPC plan (§11.1)
-  kp_leg: [800, 800, 800, 900, 150]   # hip yaw, hip roll, hip pitch, knee, ankle
-  kd_leg: [10, 10, 10, 10, 1]
-  kp_arm: [100, 100, 100, 100]        # shoulder pitch, roll, yaw, elbow
-  kd_arm: [5, 5, 5, 5]
-
-# standing configuration q0: quaternion (w x y z), base position, left leg, left arm, right leg,
-# right arm (the paper's, rounded to 1e-4; the quaternion is normalized on reading)
-q_standing: [1.0, 0.0, 0.0031, 0.0, 0.0, 0.0, 0.9501,
-             0.0, -0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0,
-             0.0, 0.0002, -0.4752, 1.0012, -0.5245, 0.0001, 0.0, 0.0, 0.0]
+  kp:
+    legs: {hip_yaw: 800, hip_roll: 800, hip_pitch: 800, knee: 900, ankle_pitch: 150}
+    arms: 100               # shoulder pitch, roll, yaw, elbow
+  kd:
+    legs: {hip_yaw: 10, hip_roll: 10, hip_pitch: 10, knee: 10, ankle_pitch: 1}
+    arms: 5
 
 mpc:                        # the CI-MPC (IDTO), Table III of the paper
   num_steps: 25             # N
   time_step: 0.02           # [s] dt (cimpc: paper 0.05; 0.5 s horizon, finer contact timing)
   iterations: 3             # Gauss-Newton iterations per solve
   replan_period: 0.02       # [s] of simulated time: 50 Hz
-  # per velocity coordinate: base rotation (3), base position (3), left leg (5), left arm (4),
-  # right leg (5), right arm (4). Weights on the rotation vector (the paper's 4.0 on the four
-  # quaternion entries acts on it as 4 / 4 = 1.0). cimpc (paper): base rotation 2.5 (1.0) and
-  # angular velocity 1.0 (0.4); hip yaw 0.2 (0.4); ankle 0.3 (0.8), 0.05 (0.08), R 0.003 (0.0005).
-  Qq: [2.5, 2.5, 2.5,  1.0, 1.0, 1.0,
-       0.2, 0.4, 0.4, 0.3, 0.3,  0.1, 0.1, 0.01, 0.01,
-       0.2, 0.4, 0.4, 0.3, 0.3,  0.1, 0.1, 0.01, 0.01]
-  Qv: [1.0, 1.0, 1.0,  0.1, 0.1, 0.1,
-       0.03, 0.03, 0.03, 0.03, 0.05,  0.01, 0.01, 0.001, 0.003,
-       0.03, 0.03, 0.03, 0.03, 0.05,  0.01, 0.01, 0.001, 0.003]
-  R: [100, 100, 100,  100, 100, 100,
-      0.001, 0.001, 0.001, 0.001, 0.003,  0.005, 0.005, 0.005, 0.005,
-      0.001, 0.001, 0.001, 0.001, 0.003,  0.005, 0.005, 0.005, 0.005]
+  # Weights on the base rotation vector (the paper's 4.0 on the four quaternion entries acts
+  # on it as 4 / 4 = 1.0), base position, joints. Arms: shoulder pitch, roll, yaw, elbow.
+  # cimpc (paper): base rotation 2.5 (1.0) and angular velocity 1.0 (0.4); hip yaw 0.2 (0.4);
+  # ankle 0.3 (0.8), 0.05 (0.08), R 0.003 (0.0005).
+  Qq:
+    base_rotation: 2.5
+    base_position: 1.0
+    legs: {hip_yaw: 0.2, hip_roll: 0.4, hip_pitch: 0.4, knee: 0.3, ankle_pitch: 0.3}
+    arms: [0.1, 0.1, 0.01, 0.01]
+  Qv:
+    base_rotation: 1.0
+    base_position: [0.1, 0.1, 0.1]  # x, y, z
+    legs: {hip_yaw: 0.03, hip_roll: 0.03, hip_pitch: 0.03, knee: 0.03, ankle_pitch: 0.05}
+    arms: [0.01, 0.01, 0.001, 0.003]
+  R:
+    base_rotation: 100
+    base_position: 100
+    legs: {hip_yaw: 0.001, hip_roll: 0.001, hip_pitch: 0.001, knee: 0.001, ankle_pitch: 0.003}
+    arms: 0.005
   Qf_q_scaling: 10.0        # terminal weights = scaling x running weights
   Qf_v_scaling: 10.0
   solver:                   # idto::SolverParameters (docs/trajopt.md lists every key)

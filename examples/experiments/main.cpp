@@ -120,7 +120,8 @@ struct RunConfig {
   std::optional<int> trials;
   bool quick = false;
   std::vector<std::string> configs;
-  std::string urdf = CIMPC_ACHILLES_URDF;
+  std::string robot = std::string(CIMPC_ACHILLES_DIR) + "/achilles.yaml";  ///< biped description
+  std::string urdf;  ///< default: the description's
   int jobs = 1;
   std::string out = "experiments_out";
   std::string shard_text;
@@ -142,8 +143,12 @@ Json settings_json(const RunConfig& c, const ProtocolSettings& ps, const Protoco
   }
   Json rows = Json::array();
   for (const Row& r : p.rows) rows.push_back(Json{{"name", r.name}, {"parameters", r.parameters}});
-  Json settings{{"walker", walker}, {"config_files", files}, {"urdf_fnv1a64", hex(fnv1a(read_text(c.urdf)))},
-                {"protocol", ps.to_json()}, {"rows", rows}};
+  Json settings{{"walker", walker},
+                {"config_files", files},
+                {"urdf_fnv1a64", hex(fnv1a(read_text(c.urdf)))},
+                {"robot_fnv1a64", hex(fnv1a(read_text(c.robot)))},
+                {"protocol", ps.to_json()},
+                {"rows", rows}};
   if (c.seed_set != "report") settings["seed_set"] = c.seed_set;  // the report set keeps its hashes
   return settings;
 }
@@ -174,16 +179,19 @@ cimpc::control::ControllerKind controller_kind(const std::string& name) { return
 
 int run_experiments(RunConfig c) {
   if (c.configs.empty()) c.configs.push_back(std::string(CIMPC_ACHILLES_DIR) + "/walker.yaml");
-  const cimpc::Model model = cimpc::io::load_urdf(c.urdf);
-  {  // the controllers' joint layout, checked by name (docs/walker.md#robot-description)
-    const std::string robot = std::string(CIMPC_ACHILLES_DIR) + "/achilles.yaml";
+  // the robot by name (docs/walker.md#robot-description)
+  const cimpc::BipedDescription description = cimpc::io::load_biped_description(c.robot);
+  if (c.urdf.empty()) c.urdf = description.urdf;
+  if (c.urdf.empty()) throw cimpc::ConfigError(c.robot + ": names no urdf; pass --urdf");
+  const cimpc::control::Biped biped = [&] {
+    cimpc::Model loaded = cimpc::io::load_urdf(c.urdf);
     try {
-      const cimpc::BipedDescription description = cimpc::io::load_biped_description(robot, model);
-      cimpc::control::check_walker_layout(model, description);
+      return cimpc::control::make_biped(std::move(loaded), description);
     } catch (const cimpc::ConfigError& e) {
-      throw cimpc::ConfigError(c.urdf + " does not match " + std::string(e.what()));
+      throw cimpc::ConfigError(c.urdf + " does not match " + c.robot + ": " + e.what());
     }
-  }
+  }();
+  const cimpc::Model& model = biped.model;
   cimpc::control::WalkerParameters params = cimpc::control::load_walker_parameters(c.configs);
   if (c.simulator) {
     params.simulator.engine = cimpc::sim::parse_simulator_engine(*c.simulator);
@@ -250,7 +258,7 @@ int run_experiments(RunConfig c) {
       std::mt19937_64 rng(seed);
       TrialSetup setup = protocol->setup(*row, key.index, rng);
       const auto tic = std::chrono::steady_clock::now();
-      const cimpc::control::RunResult run = cimpc::control::run_closed_loop(model, setup.scenario, controller_kind(key.controller), params);
+      const cimpc::control::RunResult run = cimpc::control::run_closed_loop(biped, setup.scenario, controller_kind(key.controller), params);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - tic).count();
       ex::TrialOutput out;
       out.record["seed"] = hex(seed);
@@ -376,7 +384,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", c.quick, "a handful of trials per row (checks every output, for CI)");
   app.add_option("--config", c.configs, "walker settings YAML, repeatable overlays (default: "
                                         "examples/achilles/walker.yaml)");
-  app.add_option("--urdf", c.urdf, "robot description")->capture_default_str();
+  app.add_option("--robot", c.robot, "biped description YAML (docs/walker.md#robot-description)")->capture_default_str();
+  app.add_option("--urdf", c.urdf, "robot model (default: the description's urdf)");
   app.add_option("--jobs,-j", c.jobs, "trials run at once (threads), >= 1")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--out", c.out, "output folder")->capture_default_str();
   app.add_option("--shard", c.shard_text, "run shard K/N of the trials (merge the N outputs with `merge`)");

@@ -15,7 +15,6 @@
 #endif
 
 #include "cimpc/hlip/hlip3d.hpp"
-#include "cimpc/hlip/reference_generator.hpp"
 
 namespace {
 
@@ -115,11 +114,10 @@ int main(int argc, char** argv) {
   }
 #endif
 
-  // gait clock from the standing pose's feet, with the requested phase
-  const AchillesLegGeometry geometry;
-  const cimpc::VectorX<double> q0 = achilles::standing_configuration<double>();
-  const auto feet = foot_poses_from_configuration<double>(q0, geometry);
-  GaitClock clock = tick_gait_clock(GaitClock{}, 0.0, feet.first, feet.second, GaitParameters{});
+  // gait clock from the feet of Achilles' standing pose (examples/achilles/achilles.yaml), with
+  // the requested phase
+  const FootPose left{Vec3(-0.0178, 0.0899, 0.0508), 0.0}, right{Vec3(-0.0178, -0.0899, 0.0508), 0.0};
+  GaitClock clock = tick_gait_clock(GaitClock{}, 0.0, left, right, GaitParameters{});
   clock.phase = opt.phase;
 
   // COM of q0 moving at the commanded velocity, so the plot shows a walking state

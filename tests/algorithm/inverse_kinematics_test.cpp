@@ -4,6 +4,7 @@
 
 #include "cimpc/algorithm/inverse_kinematics.hpp"
 #include "cimpc/cimpc.hpp"
+#include "test_utils/achilles_biped.hpp"
 #include "cimpc/hlip/leg_inverse_kinematics.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "test_utils/models.hpp"
@@ -40,7 +41,7 @@ TEST_CASE("closed-form leg IK inverts the model's kinematics of the Achilles leg
   Data data(model);
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const hlip::AchillesLegGeometry geometry;
+  const hlip::LegGeometry geometry = test::achilles::leg_geometry();
   int checked = 0;
   for (int trial = 0; trial < 1000; ++trial) {
     VectorXd q = standing_base(model);
@@ -66,7 +67,7 @@ TEST_CASE("closed-form leg IK recovers the leg angles of q0 on the model", "[ik]
   VectorXd q = standing_base(model);
   q.segment<5>(7) << 0.0, -0.0002, -0.4752, 1.0012, -0.5245;
   const LegTarget target = model_leg_target(model, data, q);
-  const auto ik = hlip::leg_inverse_kinematics<double>(target.d_T, target.foot_x_T, hlip::AchillesLegGeometry());
+  const auto ik = hlip::leg_inverse_kinematics<double>(target.d_T, target.foot_x_T, test::achilles::leg_geometry());
   CHECK((ik.q - q.segment<5>(7)).norm() < 1e-9);
 }
 

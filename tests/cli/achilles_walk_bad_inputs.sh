@@ -16,7 +16,6 @@ printf 'mpc:\n  num_steps: 100000\n' > "$work/steps.yaml"
 printf 'mpc:\n  solver:\n    max_iterations: 4\n' > "$work/max_iterations.yaml"
 printf 'simulator:\n  time_step: 1\n' > "$work/dt.yaml"
 printf 'simulator:\n  engine: drake\n' > "$work/engine.yaml"
-printf 'q_standing: [1, 0, 0, 0, 0, 0, -0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n' > "$work/under_floor.yaml"
 mkdir -p "$work/a_directory"
 # a robot that does not match its description (docs/walker.md#robot-description)
 achilles="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../examples/achilles" && pwd)"
@@ -25,9 +24,13 @@ sed 's/type="revolute"/type="prismatic"/; /left_elbow_pitch_joint" type=/!{s/typ
 sed -e "s|^urdf: .*|urdf: $achilles/achilles.urdf|" \
   -e 's/\[left_hip_yaw_joint, left_hip_roll_joint,/[left_hip_roll_joint, left_hip_yaw_joint,/' \
   "$achilles/achilles.yaml" > "$work/reordered.yaml"
+# a standing configuration under the floor
+sed -e "s|^urdf: .*|urdf: $achilles/achilles.urdf|" -e 's/base_position: \[0.0, 0.0, 0.9501\]/base_position: [0.0, 0.0, -0.5]/' \
+  "$achilles/achilles.yaml" > "$work/under_floor.yaml"
 grep -q 'left_elbow_pitch_joint" type="prismatic"' "$work/prismatic.urdf" &&
   [[ $(grep -c 'type="prismatic"' "$work/prismatic.urdf") == 1 ]] &&
-  grep -q '\[left_hip_roll_joint, left_hip_yaw_joint,' "$work/reordered.yaml" ||
+  grep -q '\[left_hip_roll_joint, left_hip_yaw_joint,' "$work/reordered.yaml" &&
+  grep -q 'base_position: \[0.0, 0.0, -0.5\]' "$work/under_floor.yaml" ||
   { echo "FAIL: the test's robot files were not made"; exit 1; }
 
 # args | expected message (grep -F)
@@ -45,7 +48,7 @@ cases=(
   "--urdf $work/a_directory|a_directory: is a directory, not a URDF file"
   "--robot $work/a_directory|a_directory: is a directory, not a YAML file"
   "--urdf $work/prismatic.urdf|left arm: joint 'left_elbow_pitch_joint' is prismatic, expected revolute"
-  "--robot $work/reordered.yaml|joint 'left_hip_roll_joint' is at v 7, expected 6"
+  "--robot $work/reordered.yaml|left leg: hip yaw joint 'left_hip_roll_joint' turns about (1.000000, 0.000000, 0.000000)"
   "--config $work/fall.yaml|'walker.fall_height' must be in [0, 10], got -1e+09"
   "--config $work/ux.yaml|'hlip.ux_max' must be in (0, 5], got -1"
   "--config $work/apex.yaml|'hlip.z_apex' must be in [0, 0.5], got -0.1"
@@ -55,7 +58,7 @@ cases=(
   "--config $work/max_iterations.yaml|'mpc.solver.max_iterations' is set by mpc.iterations"
   "--config $work/dt.yaml|'simulator.time_step' must be in (0, 0.01], got 1"
   "--config $work/engine.yaml|'simulator.engine' unknown simulator 'drake'"
-  "--config $work/under_floor.yaml|the run stopped in its first step: simulator: sphere"
+  "--robot $work/under_floor.yaml|the run stopped in its first step: simulator: sphere"
 )
 failures=0
 for entry in "${cases[@]}"; do

@@ -12,20 +12,24 @@
 #include "cimpc/control/walk_output.hpp"
 #include "cimpc/control/walker_yaml.hpp"
 #include "cimpc/control/closed_loop.hpp"
+#include "test_utils/achilles_walker.hpp"
 
 using namespace cimpc;
 
 namespace {
-Model achilles() {
-  return io::load_urdf(std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf");
-}
+using Use = control::RunMetrics::SphereUse;
+constexpr Side kL = Side::kLeft, kR = Side::kRight;
+// feet left (heel, toe), right (heel, toe), as the metrics tests lay them out
+const std::vector<Use> kFeet = {{kL, SphereRole::kHeel}, {kL, SphereRole::kToe}, {kR, SphereRole::kHeel},
+                                {kR, SphereRole::kToe}};
 }  // namespace
 
 TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[closed_loop][achilles]") {
-  const Model model = achilles();
+  const control::Biped& biped = test::achilles_biped();
+  const Model& model = biped.model;
   control::Scenario scenario = control::make_scenario("stand");
   scenario.duration = 2.0;
-  const control::RunResult run = control::run_closed_loop(model, scenario, control::ControllerKind::kHlip,
+  const control::RunResult run = control::run_closed_loop(biped, scenario, control::ControllerKind::kHlip,
                                                   control::WalkerParameters::paper_defaults());
   CHECK_FALSE(run.summary.fell);
   CHECK(run.summary.failure.empty());
@@ -79,10 +83,9 @@ TEST_CASE("closed loop: Achilles stands 2 s under the HLIP-only controller", "[c
 }
 
 TEST_CASE("closed loop: Achilles stands under the HLIP-guided CI-MPC", "[closed_loop][achilles][mpc]") {
-  const Model model = achilles();
   control::Scenario scenario = control::make_scenario("stand");
   scenario.duration = 0.5;
-  const control::RunResult run = control::run_closed_loop(model, scenario, control::ControllerKind::kProposed,
+  const control::RunResult run = control::run_closed_loop(test::achilles_biped(), scenario, control::ControllerKind::kProposed,
                                                   control::WalkerParameters::paper_defaults());
   CHECK_FALSE(run.summary.fell);
   CHECK(run.summary.failure.empty());
@@ -128,10 +131,15 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
 
 namespace {
 /// Every setting the walker reads, compared one by one (the names say which differs).
+// a per-joint setting expanded for Achilles
+Eigen::VectorXd on_achilles(const control::JointValues& values) {
+  const control::Biped& a = test::achilles_biped();
+  return values.resolve(a.model, a.description, "test");
+}
+
 void check_same_settings(const control::WalkerParameters& file, const control::WalkerParameters& code) {
-  CHECK(file.kp == code.kp);
-  CHECK(file.kd == code.kd);
-  CHECK((file.q_standing - code.q_standing).norm() < 1e-15);
+  CHECK(on_achilles(file.kp) == on_achilles(code.kp));
+  CHECK(on_achilles(file.kd) == on_achilles(code.kd));
   CHECK(file.simulator.time_step == code.simulator.time_step);
   CHECK(file.simulator.contact_stiffness == code.simulator.contact_stiffness);
   CHECK(file.simulator.friction_coefficient == code.simulator.friction_coefficient);
@@ -139,11 +147,14 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
   CHECK(file.mpc.time_step == code.mpc.time_step);
   CHECK(file.mpc.iterations == code.mpc.iterations);
   CHECK(file.mpc.replan_period == code.mpc.replan_period);
-  CHECK(file.mpc.Qq == code.mpc.Qq);
-  CHECK(file.mpc.Qv == code.mpc.Qv);
-  CHECK(file.mpc.R == code.mpc.R);
-  CHECK(file.mpc.Qf_q == code.mpc.Qf_q);
-  CHECK(file.mpc.Qf_v == code.mpc.Qf_v);
+  const control::Biped& a = test::achilles_biped();
+  const control::MpcParameters::Weights wf = file.mpc.weights(a.model, a.description);
+  const control::MpcParameters::Weights wc = code.mpc.weights(a.model, a.description);
+  CHECK(wf.Qq == wc.Qq);
+  CHECK(wf.Qv == wc.Qv);
+  CHECK(wf.R == wc.R);
+  CHECK(wf.Qf_q == wc.Qf_q);
+  CHECK(wf.Qf_v == wc.Qf_v);
   CHECK(file.mpc.solver.trust_region_initial == code.mpc.solver.trust_region_initial);
   CHECK(file.mpc.solver.equality_constraints == code.mpc.solver.equality_constraints);
   CHECK(file.mpc.solver.max_iterations == 3);
@@ -180,16 +191,19 @@ TEST_CASE("closed loop: walker.yaml holds cimpc's defaults, paper.yaml over it t
   CHECK(ours.mpc.time_step == 0.02);
   CHECK(paper.mpc.time_step == 0.05);
   CHECK(ours.mpc.num_steps == paper.mpc.num_steps);
-  CHECK(ours.kp == paper.kp);
+  CHECK(on_achilles(ours.kp) == on_achilles(paper.kp));
   CHECK(ours.mpc.solver.contact.stiffness == paper.mpc.solver.contact.stiffness);
+  const control::Biped& a = test::achilles_biped();
+  const control::MpcParameters::Weights w = ours.mpc.weights(a.model, a.description);
+  const control::MpcParameters::Weights wp = paper.mpc.weights(a.model, a.description);
   for (const int leg : {6, 15}) {
-    CHECK(ours.mpc.Qq[leg] == 0.2);      // hip yaw
-    CHECK(ours.mpc.Qq[leg + 4] == 0.3);  // ankle pitch
-    CHECK(ours.mpc.R[leg + 4] == 0.003);
-    CHECK(ours.mpc.Qq.segment<3>(leg + 1) == paper.mpc.Qq.segment<3>(leg + 1));  // hip roll, pitch, knee
+    CHECK(w.Qq[leg] == 0.2);      // hip yaw
+    CHECK(w.Qq[leg + 4] == 0.3);  // ankle pitch
+    CHECK(w.R[leg + 4] == 0.003);
+    CHECK(w.Qq.segment<3>(leg + 1) == wp.Qq.segment<3>(leg + 1));  // hip roll, pitch, knee
   }
-  CHECK(ours.mpc.Qq.segment<3>(3) == paper.mpc.Qq.segment<3>(3));  // base position
-  CHECK(ours.mpc.Qv.segment<3>(3) == paper.mpc.Qv.segment<3>(3));
+  CHECK(w.Qq.segment<3>(3) == wp.Qq.segment<3>(3));  // base position
+  CHECK(w.Qv.segment<3>(3) == wp.Qv.segment<3>(3));
 }
 
 TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][errors]") {
@@ -197,7 +211,9 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
     return control::read_walker_parameters(io::load_yaml_string(text, "walker.yaml"));
   };
   CHECK_THROWS_WITH(read("mpc:\n  num_step: 20\n"), Catch::Contains("unknown key 'num_step'"));
-  CHECK_THROWS_WITH(read("pd:\n  kp_leg: [1, 2, 3]\n"), Catch::Contains("kp_leg"));
+  CHECK_THROWS_WITH(read("pd:\n  kp: {legs: [1, 2, 3]}\n"), Catch::Contains("'pd.kp.legs' has 3 entries, expected 5"));
+  CHECK_THROWS_WITH(read("pd:\n  kp: {legs: {knee_pitch: 1}}\n"), Catch::Contains("unknown key 'knee_pitch'"));
+  CHECK_THROWS_WITH(read("pd:\n  kp_leg: [1, 2, 3, 4, 5]\n"), Catch::Contains("unknown key 'kp_leg'"));
   CHECK_THROWS_WITH(read("hlip:\n  t_ssp: -0.3\n"), Catch::Contains("t_ssp"));
   CHECK_THROWS_WITH(read("mpc:\n  Qq: [1, .nan]\n"), Catch::Contains("Qq"));
   CHECK_THROWS_WITH(read("mpc:\n  solver:\n    method: newton\n"), Catch::Contains("method"));
@@ -215,7 +231,9 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
        "walker.yaml:2: 'mpc.Qv' entry 23 must be in [0, 1e+09], got -2"},
       {"simulator:\n  time_step: 1\n", "walker.yaml:2: 'simulator.time_step' must be in (0, 0.01], got 1"},
       {"simulator:\n  mujoco: {substeps: 0}\n", "simulator.mujoco: substeps must be in [1, 1000]"},
-      {"pd:\n  kp_arm: [1, 2, 3, -4]\n", "walker.yaml:2: 'pd.kp_arm' entry 3 must be in [0, 1e+06], got -4"},
+      {"pd:\n  kp: {arms: [1, 2, 3, -4]}\n", "walker.yaml:2: 'pd.kp.arms' must be in [0, 1e+06], got -4"},
+      {"pd:\n  kd:\n    joints: {left_elbow_pitch_joint: -1}\n",
+       "walker.yaml:3: 'pd.kd.joints.left_elbow_pitch_joint' must be in [0, 1e+06], got -1"},
       {"mpc:\n  solver:\n    max_iterations: 4\n",
        "walker.yaml:3: 'mpc.solver.max_iterations' is set by mpc.iterations in a walker file"},
   };
@@ -235,7 +253,9 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   const control::WalkerParameters first = read("mpc:\n  Qf_v_scaling: 2.0\n");
   const control::WalkerParameters second =
       control::read_walker_parameters(io::load_yaml_string("mpc:\n  iterations: 4\n", "b.yaml"), first);
-  CHECK(second.mpc.Qf_v == 2.0 * second.mpc.Qv);
+  const control::Biped& a = test::achilles_biped();
+  const control::MpcParameters::Weights w = second.mpc.weights(a.model, a.description);
+  CHECK(w.Qf_v == 2.0 * w.Qv);
   CHECK(second.mpc.iterations == 4);
 }
 
@@ -256,7 +276,9 @@ TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[close
 
 TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands first", "[closed_loop][metrics]") {
   // feet left (0, 1), right (2, 3); sphere 4 is a hand
-  control::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe", "left_hand"}, 1.0, 3.0);
+  std::vector<Use> spheres = kFeet;
+  spheres.push_back({kL, SphereRole::kHand});
+  control::RunMetrics metrics(spheres, 1.0, 3.0);
   std::vector<sim::SphereContact> contacts(5);
   hlip::HlipCommand command;
   Eigen::VectorXd v = Eigen::VectorXd::Zero(24);
@@ -290,7 +312,7 @@ TEST_CASE("closed loop: the metrics count touchdowns by the sphere that lands fi
 TEST_CASE("closed loop: touchdowns are debounced: a bouncing landing counts once", "[closed_loop][metrics]") {
   // 1 ms steps; the left foot (spheres 0 heel, 1 toe) lands heel first and bounces, as feet do
   // in MuJoCo's soft contact; the right foot stands throughout
-  control::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 0.0, 0.0);
+  control::RunMetrics metrics(kFeet, 0.0, 0.0);
   std::vector<sim::SphereContact> contacts(4);
   hlip::HlipCommand command;
   command.vx = 0.4;
@@ -327,7 +349,7 @@ TEST_CASE("closed loop: touchdowns are debounced: a bouncing landing counts once
 }
 
 TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan times", "[closed_loop][metrics]") {
-  control::RunMetrics metrics({"left_heel", "left_toe", "right_heel", "right_toe"}, 1.0, 2.0);
+  control::RunMetrics metrics(kFeet, 1.0, 2.0);
   const std::vector<sim::SphereContact> contacts(4);
   hlip::HlipCommand command;
   command.vx = 0.5;
@@ -356,18 +378,17 @@ TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan 
 }
 
 TEST_CASE("closed loop: between replans the MPC controller and the metrics do not allocate", "[closed_loop][mpc][no_malloc]") {
-  const Model model = achilles();
+  const control::Biped& biped = test::achilles_biped();
+  const Model& model = biped.model;
   const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
-  control::MpcController mpc(model, Environment::flat_ground(), params, /*standing_only=*/false);
+  control::MpcController mpc(biped, Environment::flat_ground(), params, /*standing_only=*/false);
   const hlip::HlipCommand command = control::make_scenario("stand").command_at(0.0);
-  const Eigen::VectorXd q = params.q_standing, v = Eigen::VectorXd::Zero(model.nv);
-  sim::Simulator::PdTarget target{q, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+  const Eigen::VectorXd q = biped.q_standing(), v = Eigen::VectorXd::Zero(model.nv);
+  sim::Simulator::PdTarget target{q, Eigen::VectorXd::Zero(model.nv), on_achilles(params.kp), on_achilles(params.kd)};
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv);
   CHECK(mpc.update(0.0, q, v, command, 0.0, target, tau));  // the first step plans
-  std::vector<std::string> names;
-  for (const auto& s : model.contact_spheres) names.push_back(s.name);
-  control::RunMetrics metrics(names, 0.0, 1.0, 10);
-  const std::vector<sim::SphereContact> contacts(names.size());
+  control::RunMetrics metrics(control::RunMetrics::sphere_uses(model, biped.description), 0.0, 1.0, 10);
+  const std::vector<sim::SphereContact> contacts(model.contact_spheres.size());
   tau.setZero();
   Eigen::internal::set_is_malloc_allowed(false);
   const bool replanned = mpc.update(0.001, q, v, command, 0.0, target, tau);
@@ -380,7 +401,7 @@ TEST_CASE("closed loop: between replans the MPC controller and the metrics do no
 }
 
 TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop][faults]") {
-  const Model model = achilles();
+  const control::Biped& model = test::achilles_biped();
   const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   // a failed solve at every 10th replan: the last good plan carries the robot through
   control::Scenario walk = control::make_scenario("walk");

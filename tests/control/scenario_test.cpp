@@ -10,6 +10,7 @@
 
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/control/closed_loop.hpp"
+#include "test_utils/achilles_walker.hpp"
 
 using namespace cimpc;
 
@@ -84,7 +85,7 @@ TEST_CASE("scenario: the terrain is the paper's 50 spheres and follows its seed"
 
 TEST_CASE("scenario: state noise on every entry, reaching the reference or the whole controller",
           "[scenario][closed_loop]") {
-  const Model model = achilles_model();
+  const control::Biped& model = test::achilles_biped();
   const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   control::Scenario base = control::make_scenario("stand");
   base.duration = 0.3;

@@ -6,7 +6,7 @@
 //   4 trajopt      io::read_trajopt                  (trajectory problem YAML; URDF paths
 //                                                     resolve in examples/trajopt)
 //   5 environment  io::read_environment              (environment YAML)
-//   6 biped        io::read_biped_description, then resolve_biped against Achilles
+//   6 biped        io::read_biped_description, then control::make_biped against Achilles
 //                                                    (robot description YAML)
 // A cimpc::Error is the expected answer to bad input; anything else (another exception, a
 // crash, a hang, a sanitizer report) is a finding.
@@ -19,6 +19,7 @@
 #include "cimpc/io/environment_yaml.hpp"
 #include "cimpc/io/trajopt_yaml.hpp"
 #include "cimpc/io/urdf.hpp"
+#include "cimpc/control/biped.hpp"
 #include "cimpc/control/walker_yaml.hpp"
 #include "cimpc/io/yaml.hpp"
 
@@ -62,9 +63,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)cimpc::io::read_environment(cimpc::io::load_yaml_string(text, "fuzz.yaml"));
 #elif CIMPC_FUZZ_TARGET == 6
     static const cimpc::Model achilles = cimpc::io::load_urdf(CIMPC_FUZZ_ACHILLES_URDF);
-    cimpc::BipedDescription description =
+    const cimpc::BipedDescription description =
         cimpc::io::read_biped_description(cimpc::io::load_yaml_string(text, "fuzz.yaml"));
-    cimpc::resolve_biped(achilles, description);
+    (void)cimpc::control::make_biped(achilles, description);
 #else
 #error "CIMPC_FUZZ_TARGET must be 1..6"
 #endif

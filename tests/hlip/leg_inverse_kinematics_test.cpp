@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "cimpc/hlip/leg_inverse_kinematics.hpp"
+#include "test_utils/achilles_biped.hpp"
 
 using namespace cimpc::hlip;
 using Vec3 = cimpc::Vector3<double>;
@@ -12,7 +13,7 @@ using Mat3 = cimpc::Matrix3<double>;
 
 namespace {
 
-const AchillesLegGeometry kGeometry;
+const LegGeometry kGeometry = cimpc::test::achilles::leg_geometry();
 
 // independent reference: the URDF joint chain of models/README.md §2, composed joint by joint
 // (origin offset in the parent, then the rotation about the joint axis)
@@ -174,7 +175,7 @@ TEST_CASE("leg_inverse_kinematics: non-finite inputs raise a named error", "[leg
 
 TEST_CASE("leg_inverse_kinematics: float and double agree", "[leg_ik]") {
   const LegAngles q(0.1, -0.2, -0.6, 1.1, -0.4);
-  const AchillesLegGeometryTpl<float> geometry_f;
+  const LegGeometryTpl<float> geometry_f = cimpc::test::achilles::leg_geometry<float>();
   const LegPoseTpl<float> fk = leg_forward_kinematics(LegAnglesTpl<float>(q.cast<float>()), geometry_f);
   const LegIkResultTpl<float> ik =
       leg_inverse_kinematics(fk.d_T, cimpc::Vector3<float>(fk.foot_x_T()), geometry_f);

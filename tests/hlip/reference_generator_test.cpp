@@ -4,15 +4,17 @@
 #include <catch2/catch.hpp>
 
 #include "cimpc/hlip/reference_generator.hpp"
+#include "test_utils/achilles_biped.hpp"
 
 using namespace cimpc::hlip;
 using Vec3 = cimpc::Vector3<double>;
 using VecX = cimpc::VectorX<double>;
-namespace ach = cimpc::hlip::achilles;
+namespace ach = cimpc::test::achilles;
 
 namespace {
 
-const AchillesLegGeometry kLegGeometry;
+const LegGeometry kLegGeometry = ach::leg_geometry();
+const BodyLayout kLayout = ach::layout();
 
 // gait clock started from q's feet at t = 0, and the measured state at rest with the README's
 // whole-body COM of q0
@@ -21,7 +23,7 @@ struct Setup {
   GaitClock clock;
   MeasuredState measured;
   Setup() {
-    const auto feet = foot_poses_from_configuration<double>(q0, kLegGeometry);
+    const auto feet = foot_poses_from_configuration<double>(q0, kLayout, kLegGeometry);
     clock = tick_gait_clock(GaitClock{}, 0.0, feet.first, feet.second, GaitParameters{});
     measured.q = q0;
     measured.v = VecX::Zero(ach::kNv);
@@ -34,15 +36,15 @@ struct Setup {
 
 TEST_CASE("reference_generator: closed-form feet and COM point of q0 match the README", "[reference]") {
   const VecX q0 = ach::standing_configuration<double>();
-  const auto feet = foot_poses_from_configuration<double>(q0, kLegGeometry);
+  const auto feet = foot_poses_from_configuration<double>(q0, kLayout, kLegGeometry);
   CHECK((feet.first.p_W - Vec3(-0.0178, 0.0899, 0.0508)).cwiseAbs().maxCoeff() < 1e-4);
   CHECK((feet.second.p_W - Vec3(-0.0178, -0.0899, 0.0508)).cwiseAbs().maxCoeff() < 1e-4);
   CHECK(std::abs(feet.first.yaw) < 1e-6);
-  CHECK((static_com_position<double>(q0, kLegGeometry) - Vec3(-0.0027, 0.0, 0.6701))
+  CHECK((static_com_position<double>(q0, kLayout, kLegGeometry) - Vec3(-0.0027, 0.0, 0.6701))
             .cwiseAbs()
             .maxCoeff() < 1e-4);
   // the COM point is 0.619 m above the ankles: hence z0 = 0.62
-  CHECK(static_com_position<double>(q0, kLegGeometry).z() - feet.first.p_W.z() ==
+  CHECK(static_com_position<double>(q0, kLayout, kLegGeometry).z() - feet.first.p_W.z() ==
         Approx(0.619).margin(5e-4));
 }
 
@@ -50,7 +52,7 @@ TEST_CASE("reference_generator: standing reference at zero command", "[reference
   const Setup s;
   ReferenceOptions options;
   const ReferenceTrajectory as_coded =
-      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLegGeometry);
+      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLayout, kLegGeometry);
   REQUIRE(as_coded.num_knots() == 21);
   for (int k = 0; k < 21; ++k) {
     const VecX& q = as_coded.q[static_cast<std::size_t>(k)];
@@ -65,7 +67,7 @@ TEST_CASE("reference_generator: standing reference at zero command", "[reference
   options.arms = ArmReference::kStanding;
   options.base_height = BaseHeightConvention::kAnkleCorrected;
   const ReferenceTrajectory corrected =
-      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLegGeometry);
+      make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLayout, kLegGeometry);
   const VecX& q = corrected.q.back();
   CHECK(q.tail<18>() == s.q0.tail<18>());
   CHECK(q(6) == Approx(0.9501).margin(2e-3));
@@ -75,7 +77,7 @@ TEST_CASE("reference_generator: standing reference at zero command", "[reference
 
 TEST_CASE("reference_generator: zero command gives the standing reference", "[reference]") {
   const Setup s;
-  ReferenceGeneratorParameters params;
+  ReferenceGeneratorParameters params = ach::reference_parameters();
   const WholeBodyReference ref =
       make_whole_body_reference(s.clock, s.measured, HlipCommand{}, s.q0, params);
   REQUIRE(ref.reference.num_knots() == 21);
@@ -108,7 +110,7 @@ TEST_CASE("reference_generator: zero command gives the standing reference", "[re
 
 TEST_CASE("reference_generator: HLIP legs put the feet on the task-space targets", "[reference]") {
   const Setup s;
-  ReferenceGeneratorParameters params;
+  ReferenceGeneratorParameters params = ach::reference_parameters();
   params.options.alpha_override = 1.0;
   HlipCommand command;
   command.vx = 0.4;
@@ -120,7 +122,7 @@ TEST_CASE("reference_generator: HLIP legs put the feet on the task-space targets
     const KnotTargets& t = ref.targets[k];
     const VecX& q = ref.hlip.q[k];
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
-      const LegAngles angles = q.segment<5>(ach::leg_q_index(side));
+      const LegAngles angles = leg_angles<double>(q, kLayout, side);
       const LegPose leg = leg_forward_kinematics(angles, kLegGeometry);
       // IK torso pose (upright, yaw psi) composed with the closed-form leg FK
       const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kLegGeometry.hip_center_T(side) + leg.d_T);
@@ -141,7 +143,7 @@ TEST_CASE("reference_generator: HLIP legs put the feet on the task-space targets
 
 TEST_CASE("reference_generator: forward-difference velocities and base from commands", "[reference]") {
   const Setup s;
-  ReferenceGeneratorParameters params;
+  ReferenceGeneratorParameters params = ach::reference_parameters();
   params.options.alpha_override = 1.0;
   HlipCommand command;
   command.vx = 0.3;
@@ -165,7 +167,7 @@ TEST_CASE("reference_generator: forward-difference velocities and base from comm
 TEST_CASE("reference_generator: gamepad mode turns the base quaternion", "[reference]") {
   Setup s;
   s.clock.yaw_stance = 0.3;
-  ReferenceGeneratorParameters params;
+  ReferenceGeneratorParameters params = ach::reference_parameters();
   params.options.base_mode = BaseReferenceMode::kGamepad;
   HlipCommand command;
   command.vx = 0.2;
@@ -189,7 +191,7 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
   Setup s;
   s.clock.yaw_stance = 0.2;
   s.clock.phase = 0.1;
-  ReferenceGeneratorParameters params;
+  ReferenceGeneratorParameters params = ach::reference_parameters();
   params.options.alpha_override = 1.0;
   HlipCommand command;
   command.vx = 0.3;
@@ -223,7 +225,7 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
     CHECK(ref.hlip.v[k](4) == Approx(0.3 * std::sin(yaw)).margin(1e-12));
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       // the leg angles put each foot on its target with its planned heading (hip yaw != 0)
-      const LegPose leg = leg_forward_kinematics(LegAngles(ref.hlip.q[k].segment<5>(ach::leg_q_index(side))), kLegGeometry);
+      const LegPose leg = leg_forward_kinematics(leg_angles<double>(ref.hlip.q[k], kLayout, side), kLegGeometry);
       const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kLegGeometry.hip_center_T(side) + leg.d_T);
       const Vec3& target = side == Foot::kLeft ? t.p_left_foot_W : t.p_right_foot_W;
       CHECK((p_foot - target).norm() < 1e-9);
@@ -240,7 +242,7 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
   CHECK(ref.hlip.q.back()(4) - s.q0(4) == Approx(x_arc).margin(1e-12));
   CHECK(ref.hlip.q.back()(5) - s.q0(5) == Approx(y_arc).margin(1e-12));
   // without planned turns every knot keeps psi_st and zero hip yaw (as coded)
-  ReferenceGeneratorParameters faithful;
+  ReferenceGeneratorParameters faithful = ach::reference_parameters();
   faithful.options.alpha_override = 1.0;
   const WholeBodyReference straight = make_whole_body_reference(s.clock, s.measured, command, s.q0, faithful);
   for (const KnotTargets& t : straight.targets) {
@@ -252,7 +254,7 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
 
 TEST_CASE("reference_generator: IK failures follow the chosen handling", "[reference]") {
   const Setup s;
-  ReferenceGeneratorParameters params;
+  ReferenceGeneratorParameters params = ach::reference_parameters();
   params.options.alpha_override = 1.0;
   params.geometry.max_reach_fraction = 0.7;  // 0.385 m: every knot is out of reach
   const WholeBodyReference reuse =
@@ -287,7 +289,7 @@ TEST_CASE("reference_generator: blend mixes base and legs only", "[reference]") 
   a.v.assign(2, VecX::Constant(ach::kNv, 1.0));
   b.q.assign(2, VecX::Constant(ach::kNq, 3.0));
   b.v.assign(2, VecX::Constant(ach::kNv, 3.0));
-  const ReferenceTrajectory mixed = blend_references(0.25, a, b);
+  const ReferenceTrajectory mixed = blend_references(0.25, a, b, kLayout);
   const VecX& q = mixed.q[1];
   const VecX& v = mixed.v[1];
   CHECK(q(4) == Approx(2.5));                           // base position
@@ -298,13 +300,13 @@ TEST_CASE("reference_generator: blend mixes base and legs only", "[reference]") 
   CHECK(q.head<4>().norm() == Approx(1.0));             // renormalized quaternion
   CHECK(v.head<11>().isConstant(2.5));
   CHECK(v.segment<5>(ach::kRightLegV).isConstant(2.5));
-  CHECK(v.segment<4>(ach::kLeftArmV).isConstant(3.0));
-  CHECK_THROWS_AS(blend_references(1.5, a, b), cimpc::Error);
+  CHECK(v.segment<4>(ach::kLeftArmQ - 1).isConstant(3.0));
+  CHECK_THROWS_AS(blend_references(1.5, a, b, kLayout), cimpc::Error);
 }
 
 TEST_CASE("reference_generator: inputs are checked and commands clipped", "[reference]") {
   Setup s;
-  const ReferenceGeneratorParameters params;
+  const ReferenceGeneratorParameters params = ach::reference_parameters();
   HlipCommand command;
   command.vx = 1.2;
   const WholeBodyReference ref = make_whole_body_reference(s.clock, s.measured, command, s.q0, params);
@@ -322,5 +324,5 @@ TEST_CASE("reference_generator: inputs are checked and commands clipped", "[refe
                   cimpc::DimensionError);
   VecX q = s.q0;
   q(0) = 2.0;
-  CHECK_THROWS_AS(foot_poses_from_configuration<double>(q, kLegGeometry), cimpc::Error);
+  CHECK_THROWS_AS(foot_poses_from_configuration<double>(q, kLayout, kLegGeometry), cimpc::Error);
 }

@@ -44,6 +44,16 @@ check() {  # DIR: prints each violation, returns 1 when there is one
   return $status
 }
 
+# The library knows no robot: the example biped lives in examples/ (docs/walker.md#robot-description).
+check_names() {  # DIR: prints the headers that name the example robot, returns 1 when there is one
+  local named
+  if named="$(grep -rli 'achilles' "$1")"; then
+    echo "layers: these headers name the example robot (its facts belong in its description):"
+    echo "$named"
+    return 1
+  fi
+}
+
 if [[ "${1:-}" == "--self-test" ]]; then
   tmp="$(mktemp -d)"
   trap 'rm -rf "$tmp"' EXIT
@@ -57,10 +67,16 @@ if [[ "${1:-}" == "--self-test" ]]; then
     if check "$tmp" >/dev/null; then echo "layers: self-test: missed ${planted%%:*}"; exit 1; fi
     rm "$tmp/${planted%%:*}"
   done
-  echo "layers: self-test passed (3 planted violations found)"
+  check_names "$tmp" >/dev/null || { echo "layers: self-test: a valid tree was named"; exit 1; }
+  printf '// the Achilles leg\n' > "$tmp/sim/robot.hpp"
+  if check_names "$tmp" >/dev/null; then echo "layers: self-test: missed a header naming the robot"; exit 1; fi
+  echo "layers: self-test passed (3 planted violations and a robot's name found)"
   exit 0
 fi
 
 dir="${1:-$here/../../include/cimpc}"
-check "$dir"
-echo "layers: $(find "$dir" -mindepth 2 -name '*.h??' | wc -l) headers in $(find "$dir" -mindepth 1 -type d | wc -l) layers follow the rules"
+status=0
+check "$dir" || status=1
+check_names "$dir" || status=1
+[[ $status == 0 ]] || exit 1
+echo "layers: $(find "$dir" -mindepth 2 -name '*.h??' | wc -l) headers in $(find "$dir" -mindepth 1 -type d | wc -l) layers follow the rules; none names a robot"

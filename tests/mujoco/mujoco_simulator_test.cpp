@@ -16,6 +16,7 @@
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/control/closed_loop.hpp"
+#include "test_utils/achilles_walker.hpp"
 #include "test_utils/models.hpp"
 #include "test_utils/optional.hpp"
 
@@ -145,11 +146,14 @@ TEST_CASE("mujoco simulator: PD on q0 stands 5 s on flat ground carrying the wei
           "[mujoco][simulator][optional]") {
   CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
-  const Model& model = achilles_model();
+  const control::Biped& biped = cimpc::test::achilles_biped();
+  const Model& model = biped.model;
   const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   sim::MujocoSimulator simulator(model, Environment::flat_ground(), mujoco_parameters());
-  const sim::PdTarget target{params.q_standing, VectorXd::Zero(model.nv), params.kp, params.kd};
-  simulator.set_state(params.q_standing, VectorXd::Zero(model.nv));
+  const sim::PdTarget target{biped.q_standing(), VectorXd::Zero(model.nv),
+                             params.kp.resolve(model, biped.description, "kp"),
+                             params.kd.resolve(model, biped.description, "kd")};
+  simulator.set_state(biped.q_standing(), VectorXd::Zero(model.nv));
   const VectorXd zero = VectorXd::Zero(model.nv);
   for (int i = 0; i < 1000; ++i) simulator.step(zero, &target);
   const VectorXd q_settled = simulator.q();
@@ -159,7 +163,7 @@ TEST_CASE("mujoco simulator: PD on q0 stands 5 s on flat ground carrying the wei
   Eigen::internal::set_is_malloc_allowed(true);
   for (int i = 0; i < 3900; ++i) simulator.step(zero, &target);
   CHECK(simulator.time() == Approx(5.0));
-  CHECK(std::abs(simulator.q()[6] - params.q_standing[6]) < 0.02);
+  CHECK(std::abs(simulator.q()[6] - biped.q_standing()[6]) < 0.02);
   CHECK((simulator.q().segment<2>(4) - q_settled.segment<2>(4)).norm() < 0.03);
   double fz = 0;
   int active = 0;
@@ -249,7 +253,7 @@ TEST_CASE("mujoco simulator: the proposed controller stands and walks 5 s in MuJ
           "[mujoco][simulator][closed_loop][optional]") {
   CIMPC_REQUIRE_OPTIONAL(cimpc::test::kBuiltWithMujoco, cimpc::test::kMujocoMissing);
 #ifdef CIMPC_HAS_MUJOCO
-  const Model& model = achilles_model();
+  const control::Biped& model = cimpc::test::achilles_biped();
   control::WalkerParameters params = control::WalkerParameters::paper_defaults();
   params.simulator.engine = sim::SimulatorEngine::kMujoco;
   control::Scenario stand = control::make_scenario("stand");

@@ -22,6 +22,7 @@
 #include "cimpc/io/urdf.hpp"
 #include "cimpc/control/closed_loop.hpp"
 #include "test_utils/optional.hpp"
+#include "test_utils/achilles_walker.hpp"
 
 using namespace cimpc;
 namespace fs = std::filesystem;
@@ -67,8 +68,8 @@ control::Scenario pushed_standing() {
 }
 
 /// 0.4 s of standing under the HLIP-guided CI-MPC (replans with iterations to plot).
-const control::RunResult& standing_run(const Model& model) {
-  static const control::RunResult run = control::run_closed_loop(model, pushed_standing(), control::ControllerKind::kProposed,
+const control::RunResult& standing_run(const Model&) {
+  static const control::RunResult run = control::run_closed_loop(test::achilles_biped(), pushed_standing(), control::ControllerKind::kProposed,
                                                          control::WalkerParameters::paper_defaults());
   return run;
 }

@@ -22,14 +22,14 @@ parameters:
   # the MPC's horizon: N = 25 knots of dt (0.5 s to 1.25 s)
   - {name: mpc_dt, key: mpc.time_step, low: 0.02, high: 0.05}
   # base orientation weights (rotation vector) and base angular-velocity weights
-  - {name: base_rotation_q, key: mpc.Qq, indices: [0, 1, 2], low: 0.5, high: 5.0, log: true}
-  - {name: base_omega_v, key: mpc.Qv, indices: [0, 1, 2], low: 0.1, high: 2.0, log: true}
+  - {name: base_rotation_q, key: mpc.Qq.base_rotation, low: 0.5, high: 5.0, log: true}
+  - {name: base_omega_v, key: mpc.Qv.base_rotation, low: 0.1, high: 2.0, log: true}
   # base horizontal velocity: resisting a push rather than speeding up with it
-  - {name: base_velocity_v, key: mpc.Qv, indices: [3, 4], low: 0.05, high: 2.0, log: true}
-  - {name: hip_yaw_q, key: mpc.Qq, indices: [6, 15], low: 0.1, high: 0.8, log: true}
-  - {name: ankle_q, key: mpc.Qq, indices: [10, 19], low: 0.1, high: 1.0, log: true}
-  - {name: ankle_v, key: mpc.Qv, indices: [10, 19], low: 0.02, high: 0.2, log: true}
-  - {name: ankle_r, key: mpc.R, indices: [10, 19], low: 0.0002, high: 0.02, log: true}
+  - {name: base_velocity_v, key: mpc.Qv.base_position, indices: [0, 1], low: 0.05, high: 2.0, log: true}
+  - {name: hip_yaw_q, key: mpc.Qq.legs.hip_yaw, low: 0.1, high: 0.8, log: true}
+  - {name: ankle_q, key: mpc.Qq.legs.ankle_pitch, low: 0.1, high: 1.0, log: true}
+  - {name: ankle_v, key: mpc.Qv.legs.ankle_pitch, low: 0.02, high: 0.2, log: true}
+  - {name: ankle_r, key: mpc.R.legs.ankle_pitch, low: 0.0002, high: 0.02, log: true}
   # the MPC's contact model
   - {name: contact_smoothing, key: mpc.solver.contact.smoothing, low: 0.004, high: 0.01}
   - {name: contact_stiffness, key: mpc.solver.contact.stiffness, low: 1500, high: 4000, log: true}

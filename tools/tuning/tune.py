@@ -23,7 +23,7 @@ The search space file (YAML):
     constraints:  # a cell's metric, or its success rate ("rate"), must stay inside [min, max]
       - {experiment: velocity_tracking, row: profile, metric: mean_abs_vx_error_hold, max: 0.05}
     parameters:   # key: a walker settings path; indices: entries of a list setting to set
-      - {name: base_rotation, key: mpc.Qq, indices: [0, 1, 2], low: 0.5, high: 5.0, log: true}
+      - {name: base_rotation, key: mpc.Qq.base_rotation, low: 0.5, high: 5.0, log: true}
       - {name: apex, key: hlip.z_apex, low: 0.05, high: 0.1}
       - {name: horizon_dt, key: mpc.time_step, choices: [0.02, 0.03, 0.05]}
 

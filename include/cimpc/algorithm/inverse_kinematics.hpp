@@ -35,7 +35,7 @@ using InverseKinematicsResult = InverseKinematicsResultTpl<double>;
 ///   e = [w_rot log(R_target R(q)^T); p_target - p(q)]   (world axes),
 ///   (J^T J + lambda I) dq = J^T e,   q <- q ⊕ dq,
 /// moving only the velocity coordinates listed in `free_dofs`. The fallback for legs without a
-/// closed form (the Achilles leg has one: hlip/leg_inverse_kinematics.hpp).
+/// closed form (a hip yaw-roll-pitch, knee, ankle-pitch leg has one: hlip/leg_inverse_kinematics.hpp).
 /// @param q_init start, size model.nq; the non-free coordinates keep their values
 /// @param X_W_target target pose of the frame in the world
 template <typename Scalar>

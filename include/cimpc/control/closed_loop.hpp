@@ -24,11 +24,11 @@ namespace cimpc::control {
 
 /// The controller of a kind. The MPC's model is `model` as given: it never sees the
 /// simulator's mass errors or terrain.
-inline std::unique_ptr<WalkingController> make_controller(ControllerKind kind, const Model& model,
+inline std::unique_ptr<WalkingController> make_controller(ControllerKind kind, const Biped& biped,
                                                           const Scenario& scenario,
                                                           const WalkerParameters& params) {
-  if (kind == ControllerKind::kHlip) return std::make_unique<HlipController>(model, params);
-  return std::make_unique<MpcController>(model, scenario.controller_environment, params,
+  if (kind == ControllerKind::kHlip) return std::make_unique<HlipController>(biped, params);
+  return std::make_unique<MpcController>(biped, scenario.controller_environment, params,
                                          kind == ControllerKind::kMpc);
 }
 
@@ -56,25 +56,26 @@ inline LogRow log_row(const sim::SimulatorInterface& simulator, const hlip::Hlip
 
 }  // namespace internal
 
-/// Runs a scenario in closed loop: controller -> implicit joint PD in the simulator.
+/// Runs a scenario in closed loop on a biped: controller -> implicit joint PD in the simulator,
+/// starting from the biped's standing configuration.
 /// A fall is the torso going below fall_height or the simulator's numerical failure
 /// (SimulationError), with its cause. The controller's own failures (a failed or non-finite
 /// solve, an unusable state estimate) are counted in the summary and survived with the last
 /// good plan; any other exception is a bug and propagates.
-inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
+inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
                                  ControllerKind controller, const WalkerParameters& params,
                                  const std::function<void(double)>& progress = nullptr) {
   scenario.validate();
-  CIMPC_CHECK(model.nq == 25 && model.nv == 24, "run_closed_loop: expects the 24-dof Achilles model");
-  CIMPC_CHECK_SIZE(params.kp.size(), model.nv, "kp");
-  CIMPC_CHECK_SIZE(params.kd.size(), model.nv, "kd");
+  const Model& model = biped.model;
+  const Eigen::VectorXd kp = params.kp.resolve(model, biped.description, "pd.kp");
+  const Eigen::VectorXd kd = params.kd.resolve(model, biped.description, "pd.kd");
   const std::unique_ptr<sim::SimulatorInterface> engine =
       sim::make_simulator(perturb_link_masses(scale_link_masses(model, scenario.link_mass_scale),
                                          scenario.link_mass_factors),
                      scenario.environment, params.simulator);
   sim::SimulatorInterface& simulator = *engine;
-  simulator.set_state(params.q_standing, Eigen::VectorXd::Zero(model.nv));
-  const std::unique_ptr<WalkingController> ctrl = make_controller(controller, model, scenario, params);
+  simulator.set_state(biped.q_standing(), Eigen::VectorXd::Zero(model.nv));
+  const std::unique_ptr<WalkingController> ctrl = make_controller(controller, biped, scenario, params);
   const double dt = params.simulator.time_step;
   // bounded so that the step count fits and the per-step records stay below a few GB
   constexpr double kMaxSteps = 3.6e7;  // one hour at 0.1 ms
@@ -88,7 +89,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   const int steps = static_cast<int>(step_count);
   RunResult result;
   for (const auto& s : model.contact_spheres) result.sphere_names.push_back(s.name);
-  RunMetrics metrics(result.sphere_names, scenario.hold_start, scenario.hold_end,
+  RunMetrics metrics(RunMetrics::sphere_uses(model, biped.description), scenario.hold_start, scenario.hold_end,
                      static_cast<std::size_t>(steps));
   const double log_rows = params.log_period > 0 ? scenario.duration / params.log_period : steps;
   result.log.reserve(static_cast<std::size_t>(std::min<double>(log_rows, steps)) + 2);
@@ -101,7 +102,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
   double heading = 0.0;  // integrated commanded yaw
   double next_log = 0;
 
-  sim::PdTarget target{params.q_standing, Eigen::VectorXd::Zero(model.nv), params.kp, params.kd};
+  sim::PdTarget target{biped.q_standing(), Eigen::VectorXd::Zero(model.nv), kp, kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
   const ControllerFaults& faults = scenario.faults;
@@ -144,7 +145,7 @@ inline RunResult run_closed_loop(const Model& model, const Scenario& scenario,
       result.summary.failure = e.what();
       break;
     }
-    if (simulator.q()[6] < params.fall_height) {
+    if (simulator.q()[hlip::BodyLayout::kBasePositionQ + 2] < params.fall_height) {
       result.summary.fell = true;
       result.summary.failure = "torso origin below " + std::to_string(params.fall_height) + " m";
       break;

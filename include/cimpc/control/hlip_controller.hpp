@@ -13,11 +13,12 @@ namespace cimpc::control {
 /// no feed-forward.
 class HlipController final : public WalkingController {
  public:
-  HlipController(const Model& model, const WalkerParameters& params)
-      : planner_(model, params, params.reference),
+  HlipController(const Biped& biped, const WalkerParameters& params)
+      : planner_(biped, params, params.reference),
+        layout_(biped.layout),
         ref_dt_(params.reference.options.dt),
-        last_q_ref_(model.nq),
-        last_v_ref_(model.nv) {}
+        last_q_ref_(biped.model.nq),
+        last_v_ref_(biped.model.nv) {}
 
   using WalkingController::update;
   /// The joint PD acts on the simulator's clean state; q_initial, v_initial are not used. A
@@ -36,11 +37,13 @@ class HlipController final : public WalkingController {
         const Eigen::VectorXd &q0 = ref.q[0], &q1 = ref.q[1];
         planned = q0.allFinite() && q1.allFinite();
         if (planned) {
-          for (int leg_q : {7, 16}) {
-            target.q_ref.segment<5>(leg_q) = q0.segment<5>(leg_q);
-            target.v_ref.segment<5>(leg_q - 1) = (q1.segment<5>(leg_q) - q0.segment<5>(leg_q)) / ref_dt_;
+          for (const auto& leg : layout_.leg_q) {
+            for (const int i : leg) {
+              target.q_ref[i] = q0[i];
+              target.v_ref[i - 1] = (q1[i] - q0[i]) / ref_dt_;
+            }
           }
-          for (int arm_q : {12, 21}) target.q_ref.segment<4>(arm_q).setZero();
+          hlip::zero_arms(target.q_ref, layout_);
         } else {
           ++solver_failures_;
         }
@@ -61,6 +64,7 @@ class HlipController final : public WalkingController {
 
  private:
   HlipReferencePlanner planner_;
+  hlip::BodyLayout layout_;
   double ref_dt_;
   Eigen::VectorXd last_q_ref_, last_v_ref_;  ///< the last good joint targets
   bool has_target_ = false;

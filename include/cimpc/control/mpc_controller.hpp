@@ -20,14 +20,15 @@ class MpcController final : public WalkingController {
  public:
   /// @param environment what the MPC's contact model knows (Scenario::controller_environment)
   /// @param standing_only the reference's alpha fixed at 0 (ControllerKind::kMpc)
-  MpcController(const Model& model, const Environment& environment, const WalkerParameters& params,
+  MpcController(const Biped& biped, const Environment& environment, const WalkerParameters& params,
                 bool standing_only)
-      : planner_(model, params, reference_parameters(params, standing_only)),
+      : planner_(biped, params, reference_parameters(params, standing_only)),
         environment_(environment),
         mpc_(params.mpc),
-        plan_q_(model.nq),
-        plan_v_(model.nv),
-        plan_tau_(model.nv) {}
+        weights_(params.mpc.weights(biped.model, biped.description)),
+        plan_q_(biped.model.nq),
+        plan_v_(biped.model.nv),
+        plan_tau_(biped.model.nv) {}
 
   /// The reference generator's settings for the MPC: N + 1 knots mpc.time_step apart, turns
   /// planned when WalkerParameters::plan_turns.
@@ -112,11 +113,11 @@ class MpcController final : public WalkingController {
       problem.v_init = v;
       problem.q_nom = q_nom;
       problem.v_nom = v_nom;
-      problem.Qq = mpc_.Qq;
-      problem.Qv = mpc_.Qv;
-      problem.R = mpc_.R;
-      problem.Qf_q = mpc_.Qf_q;
-      problem.Qf_v = mpc_.Qf_v;
+      problem.Qq = weights_.Qq;
+      problem.Qv = weights_.Qv;
+      problem.R = weights_.R;
+      problem.Qf_q = weights_.Qf_q;
+      problem.Qf_v = weights_.Qf_v;
       idto::SolverParameters solver = mpc_.solver;
       solver.max_iterations = mpc_.iterations;
       optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, solver);
@@ -142,6 +143,7 @@ class MpcController final : public WalkingController {
   HlipReferencePlanner planner_;
   Environment environment_;
   MpcParameters mpc_;
+  MpcParameters::Weights weights_;  ///< mpc_'s weights for this robot
   std::unique_ptr<idto::TrajectoryOptimizer> optimizer_;  ///< built at the first solve
   idto::Solution solution_;   ///< the last good plan, solved at t_solve_
   idto::Solution candidate_;  ///< the solve in progress

@@ -12,6 +12,7 @@
 
 #include "cimpc/core/assert.hpp"
 #include "cimpc/hlip/hlip3d.hpp"
+#include "cimpc/multibody/biped_description.hpp"
 #include "cimpc/sim/simulator_interface.hpp"
 
 namespace cimpc::control {
@@ -87,24 +88,40 @@ inline double percentile(std::vector<double> values, double p) {
 /// say heel-first, toe-first or flat, under the command of that step.
 class RunMetrics {
  public:
-  /// @param sphere_names the model's contact spheres: "left*" / "right*" named "*heel*" or
-  ///        "*toe*" are the feet, the others hands
+  /// What one contact sphere is for.
+  struct SphereUse {
+    Side side = Side::kLeft;
+    SphereRole role = SphereRole::kHand;
+  };
+  /// The use of every contact sphere of a model, by its index in Model::contact_spheres.
+  /// @param description resolved against model (every sphere has one role)
+  static std::vector<SphereUse> sphere_uses(const Model& model, const BipedDescription& description) {
+    std::vector<SphereUse> out(model.contact_spheres.size());
+    for (std::size_t k = 0; k < model.contact_spheres.size(); ++k)
+      for (const SphereRoleEntry& e : description.spheres)
+        if (e.sphere == model.contact_spheres[k].name) out[k] = {e.side, e.role};
+    return out;
+  }
+
+  /// @param spheres the use of each contact sphere (sphere_uses); a foot whose heel or toe
+  ///        spheres are missing counts no touchdowns
   /// @param hold_start, hold_end the window in which v_x tracking is scored [s]
   /// @param expected_replans room reserved for the replan times
   /// @param min_flight, min_contact the debouncing of touchdowns [s]
-  RunMetrics(const std::vector<std::string>& sphere_names, double hold_start, double hold_end,
+  RunMetrics(const std::vector<SphereUse>& spheres, double hold_start, double hold_end,
              std::size_t expected_replans = 0, double min_flight = 0.005, double min_contact = 0.005)
-      : num_spheres_(sphere_names.size()),
+      : num_spheres_(spheres.size()),
         hold_start_(hold_start),
         hold_end_(hold_end),
         min_flight_(min_flight),
         min_contact_(min_contact) {
-    for (int s = 0; s < static_cast<int>(sphere_names.size()); ++s) {
-      const std::string& n = sphere_names[s];
-      const int side = n.rfind("left", 0) == 0 ? 0 : 1;
-      if (n.find("heel") != std::string::npos) feet_[side].heel = s;
-      else if (n.find("toe") != std::string::npos) feet_[side].toe = s;
-      else hand_index_.push_back(s);
+    for (int s = 0; s < static_cast<int>(spheres.size()); ++s) {
+      Foot& foot = feet_[spheres[s].side == Side::kLeft ? 0 : 1];
+      switch (spheres[s].role) {
+        case SphereRole::kHeel: foot.heel.push_back(s); break;
+        case SphereRole::kToe: foot.toe.push_back(s); break;
+        case SphereRole::kHand: hand_index_.push_back(s); break;
+      }
     }
     controller_ms_.reserve(expected_replans);
   }
@@ -119,8 +136,10 @@ class RunMetrics {
                 const std::vector<sim::SphereContact>& contacts) {
     CIMPC_CHECK_SIZE(contacts.size(), num_spheres_, "contacts");
     for (Foot& foot : feet_) {
-      if (foot.heel < 0 || foot.toe < 0) continue;
-      const bool heel = contacts[foot.heel].active, toe = contacts[foot.toe].active;
+      if (foot.heel.empty() || foot.toe.empty()) continue;
+      bool heel = false, toe = false;
+      for (const int k : foot.heel) heel = heel || contacts[k].active;
+      for (const int k : foot.toe) toe = toe || contacts[k].active;
       if (heel || toe) {
         if (!foot.touching) {  // the first step of a contact
           foot.touching = true;
@@ -170,7 +189,7 @@ class RunMetrics {
 
  private:
   struct Foot {
-    int heel = -1, toe = -1;
+    std::vector<int> heel, toe;  ///< sphere indices
     bool airborne = false;  ///< debounced; a run starts standing
     bool touching = false;  ///< some sphere in contact at the last step
     double last_touch = -std::numeric_limits<double>::infinity();

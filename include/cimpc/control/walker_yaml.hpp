@@ -4,16 +4,18 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "cimpc/io/trajopt_yaml.hpp"
 #include "cimpc/io/yaml.hpp"
-#include "cimpc/control/closed_loop.hpp"
+#include "cimpc/control/walker_parameters.hpp"
 
-/// The Achilles walker's settings file (examples/achilles/walker.yaml holds every key with
-/// cimpc's defaults; examples/achilles/paper.yaml is the overlay of the paper's values). Every
+/// A walker's settings file (docs/walker.md#settings-files: the example biped's walker.yaml holds
+/// every key with cimpc's defaults, paper.yaml next to it the paper's values). The robot (its
+/// standing configuration, legs, arms) is not here but in its description. Every
 /// block and key is optional: what is absent keeps the value of
 /// control::WalkerParameters::defaults(); unknown keys are errors naming the key. Schema in
 /// docs/walker.md.
@@ -53,24 +55,69 @@ inline int ranged_int(const YamlMap& m, const char* key, int value, int lo, int 
     m.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(value));
   return value;
 }
-// every entry of a vector in the range
-inline void check_entries(const YamlMap& m, const char* key, const Eigen::VectorXd& x, Range range) {
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    if (range.contains(x[i])) continue;
+// A per-joint setting (control::JointValues, docs/walker.md#per-joint-settings), overlaid on `out`:
+//   {base_rotation: x | [3], base_position: x | [3], legs: [5] | {hip_yaw: x, ...},
+//    arms: x | [one per arm joint], others: x, joints: {name: x, ...}}
+// or the positional form, a list with one value per velocity coordinate (its size is checked
+// against the robot's nv when the run starts). Every value must be in `range`.
+inline void read_joint_values(const YamlNode& node, control::JointValues& out, Range range) {
+  const auto check = [&](const YamlNode& at, double x) {
+    if (range.contains(x)) return x;
     std::ostringstream s;
-    s << "entry " << i << " must be in " << range.text() << ", got " << x[i];
-    m.fail(key, s.str());
+    s << "must be in " << range.text() << ", got " << x;
+    at.fail(s.str());
+  };
+  if (node.is_sequence()) {
+    out = control::JointValues{};
+    out.by_index = node.as_vector();
+    for (Eigen::Index i = 0; i < out.by_index.size(); ++i) {
+      if (range.contains(out.by_index[i])) continue;
+      std::ostringstream s;
+      s << "entry " << i << " must be in " << range.text() << ", got " << out.by_index[i];
+      node.fail(s.str());
+    }
+    return;
   }
-}
-
-// A 5-vector per leg (hip yaw, hip roll, hip pitch, knee, ankle) and a 4-vector per arm
-// (shoulder pitch, roll, yaw, elbow), the same on both sides, into a 24-vector by velocity index.
-inline void set_limb_entries(Eigen::VectorXd& by_v, const Eigen::VectorXd& leg,
-                             const Eigen::VectorXd& arm) {
-  for (int side = 0; side < 2; ++side) {
-    const int first = 6 + 9 * side;
-    by_v.segment(first, 5) = leg;
-    by_v.segment(first + 5, 4) = arm;
+  if (!node.is_map()) node.fail("must be a mapping by role ({legs: ..., arms: ...}) or a list by velocity index" + node.describe_found());
+  const YamlMap m = node.as_map({"base_rotation", "base_position", "legs", "arms", "others", "joints"});
+  // positional values have no roles to overlay: a role form replaces them whole
+  if (out.by_index.size() > 0) out = control::JointValues{};
+  const auto three = [&](const char* key, Eigen::Vector3d& v) {
+    if (auto n = m.find(key)) {
+      v = n->is_scalar() ? Eigen::Vector3d::Constant(n->as<double>()) : Eigen::Vector3d(n->as_vector(3));
+      for (int i = 0; i < 3; ++i) check(*n, v[i]);
+    }
+  };
+  three("base_rotation", out.base_rotation);
+  three("base_position", out.base_position);
+  if (auto n = m.find("legs")) {
+    if (n->is_sequence()) {
+      const Eigen::VectorXd legs = n->as_vector(control::kLegRoles.size());
+      for (std::size_t j = 0; j < control::kLegRoles.size(); ++j) out.legs[j] = check(*n, legs[static_cast<Eigen::Index>(j)]);
+    } else {
+      const YamlMap legs = n->as_map({"hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch"});
+      for (std::size_t j = 0; j < control::kLegRoles.size(); ++j)
+        if (auto v = legs.find(control::kLegRoles[j])) out.legs[j] = check(*v, v->as<double>());
+    }
+  }
+  if (auto n = m.find("arms")) {
+    const Eigen::VectorXd arms = n->is_scalar() ? Eigen::VectorXd::Constant(1, n->as<double>()) : n->as_vector();
+    if (arms.size() == 0) n->fail("must be one value for every arm joint or a list with one per joint");
+    out.arms.assign(arms.data(), arms.data() + arms.size());
+    for (const double x : out.arms) check(*n, x);
+  }
+  if (auto n = m.find("others")) out.others = check(*n, n->as<double>());
+  if (auto n = m.find("joints")) {
+    if (!n->is_map()) n->fail("must map joint names to values" + n->describe_found());
+    for (auto it = n->raw().begin(); it != n->raw().end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const YamlNode v = n->child(it->second, n->path() + "." + name);
+      const double x = check(v, v.as<double>());
+      bool replaced = false;
+      for (auto& [joint, value] : out.joints)
+        if (joint == name) value = x, replaced = true;
+      if (!replaced) out.joints.emplace_back(name, x);
+    }
   }
 }
 
@@ -119,16 +166,8 @@ inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
 }
 
 inline void read_pd(const YamlMap& m, control::WalkerParameters& p) {
-  const auto limb = [&](const char* leg_key, const char* arm_key, Eigen::VectorXd& by_v) {
-    Eigen::VectorXd leg = by_v.segment(6, 5), arm = by_v.segment(11, 4);
-    if (m.has(leg_key)) leg = m.get_vector(leg_key, 5);
-    if (m.has(arm_key)) arm = m.get_vector(arm_key, 4);
-    check_entries(m, leg_key, leg, {0, 1e6});
-    check_entries(m, arm_key, arm, {0, 1e6});
-    set_limb_entries(by_v, leg, arm);
-  };
-  limb("kp_leg", "kp_arm", p.kp);
-  limb("kd_leg", "kd_arm", p.kd);
+  if (auto n = m.find("kp")) read_joint_values(*n, p.kp, {0, 1e6});
+  if (auto n = m.find("kd")) read_joint_values(*n, p.kd, {0, 1e6});
 }
 
 inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
@@ -138,19 +177,11 @@ inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
   mpc.time_step = ranged(m, "time_step", mpc.time_step, {0, 1, true});
   mpc.iterations = ranged_int(m, "iterations", mpc.iterations, 1, 50);
   mpc.replan_period = ranged(m, "replan_period", mpc.replan_period, {0, 10, true});
-  const auto weight = [&](const char* key, Eigen::VectorXd& w) {
-    if (!m.has(key)) return;
-    w = m.get_vector(key, 24);
-    check_entries(m, key, w, {0, 1e9});
-  };
-  weight("Qq", mpc.Qq);
-  weight("Qv", mpc.Qv);
-  weight("R", mpc.R);
+  for (const auto& [key, w] : {std::pair{"Qq", &mpc.Qq}, std::pair{"Qv", &mpc.Qv}, std::pair{"R", &mpc.R}})
+    if (auto n = m.find(key)) read_joint_values(*n, *w, {0, 1e9});
   // the paper's terminal weights are the running ones scaled (MPC.Qf_q_scaling)
   mpc.terminal_q_scaling = ranged(m, "Qf_q_scaling", mpc.terminal_q_scaling, {0, 1e6});
   mpc.terminal_v_scaling = ranged(m, "Qf_v_scaling", mpc.terminal_v_scaling, {0, 1e6});
-  mpc.Qf_q = mpc.terminal_q_scaling * mpc.Qq;
-  mpc.Qf_v = mpc.terminal_v_scaling * mpc.Qv;
   if (auto solver = m.find("solver")) {
     // one number for one fact: the walker's iterations per replan are mpc.iterations
     if (solver->is_map() && solver->raw()["max_iterations"])
@@ -202,7 +233,7 @@ namespace cimpc::control {
 inline control::WalkerParameters read_walker_parameters(
     const io::YamlNode& root, control::WalkerParameters p = control::WalkerParameters::defaults()) {
   using namespace cimpc::internal::walker_yaml;
-  const YamlMap top = root.as_map({"simulator", "pd", "q_standing", "mpc", "hlip", "walker"});
+  const YamlMap top = root.as_map({"simulator", "pd", "mpc", "hlip", "walker"});
   if (auto n = top.find("simulator")) {
     read_simulator(n->as_map({"time_step", "contact_stiffness", "contact_damping",
                               "friction_coefficient", "max_penetration", "contact_iterations",
@@ -210,14 +241,7 @@ inline control::WalkerParameters read_walker_parameters(
                               "mujoco"}),
                    p.simulator);
   }
-  if (auto n = top.find("pd")) read_pd(n->as_map({"kp_leg", "kd_leg", "kp_arm", "kd_arm"}), p);
-  if (top.has("q_standing")) {
-    p.q_standing = top.get_vector("q_standing", 25);
-    const double norm = p.q_standing.head<4>().norm();
-    // the paper's q0 is rounded to 1e-4: accept a nearly unit quaternion and normalize it
-    if (!(std::abs(norm - 1.0) < 1e-3)) top.fail("q_standing", "base quaternion is not unit");
-    p.q_standing.head<4>() /= norm;
-  }
+  if (auto n = top.find("pd")) read_pd(n->as_map({"kp", "kd"}), p);
   if (auto n = top.find("mpc")) {
     read_mpc(n->as_map({"num_steps", "time_step", "iterations", "replan_period", "Qq", "Qv", "R",
                         "Qf_q_scaling", "Qf_v_scaling", "solver"}),

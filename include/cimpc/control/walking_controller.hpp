@@ -9,6 +9,7 @@
 
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/algorithm/kinematics.hpp"
+#include "cimpc/control/biped.hpp"
 #include "cimpc/control/walker_parameters.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/multibody/data.hpp"
@@ -27,16 +28,23 @@ inline double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0,
 /// the previous leg angles carry over between calls, so call it once per controller tick.
 class HlipReferencePlanner {
  public:
-  HlipReferencePlanner(const Model& model, const WalkerParameters& params,
+  /// @param reference the generator's settings; its layout and geometry are the biped's
+  HlipReferencePlanner(const Biped& biped, const WalkerParameters& params,
                        const hlip::ReferenceGeneratorParameters& reference)
-      : model_(model),
+      : model_(biped.model),
         data_(model_),
-        left_foot_(model_.frame_id("left_foot")),
-        right_foot_(model_.frame_id("right_foot")),
+        left_foot_(biped.description.side(Side::kLeft).foot_frame_id),
+        right_foot_(biped.description.side(Side::kRight).foot_frame_id),
         reference_params_(reference),
         gait_(params.gait),
-        q_standing_(params.q_standing),
-        heading_gain_(params.heading_gain) {}
+        q_standing_(biped.q_standing()),
+        heading_gain_(params.heading_gain) {
+    // the robot's layout and legs; the clamp policy stays the settings'
+    reference_params_.layout = biped.layout;
+    const double max_reach_fraction = reference.geometry.max_reach_fraction;
+    reference_params_.geometry = biped.legs;
+    reference_params_.geometry.max_reach_fraction = max_reach_fraction;
+  }
 
   /// The reference at time t from the measured q, v. The yaw-rate command is steered toward
   /// heading, the integral of the commanded yaw rate (WalkerParameters::heading_gain).

@@ -9,15 +9,15 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/common.hpp"
 
-/// Closed-form kinematics of one Achilles leg (hlip-reference §6.2, models/README.md §2):
-/// a spherical hip (yaw z, roll x, pitch y meeting at the hip centre H_s), a planar two-link
-/// chain (thigh L1, shank L2, knee parallel to hip pitch) and an ankle pitch.
+/// Closed-form kinematics of a leg with a spherical hip (yaw z, roll x, pitch y meeting at the
+/// hip centre H_s), a planar two-link chain (thigh L1, shank L2, knee parallel to hip pitch) and
+/// an ankle pitch (docs/walker.md#leg-inverse-kinematics; paper Sec. III-B).
 /// Angles are (q_y, q_r, q_p, q_k, q_a) = (hip yaw, hip roll, hip pitch, knee, ankle), the order
-/// of the q vector. In the torso frame T:
+/// of a leg in BipedDescription. In the torso frame T:
 ///   d = p_ankle - H_s = R_z(q_y) R_x(q_r) r,
 ///   r = (-L1 sin q_p - L2 sin(q_p + q_k), 0, -L1 cos q_p - L2 cos(q_p + q_k)),
 ///   R_TF = R_z(q_y) R_x(q_r) R_y(q_p + q_k + q_a).
-/// The two legs share the chain; only the hip centre's y differs (+0.090 left, -0.090 right).
+/// The two legs share the chain; the right hip centre mirrors the left one's y.
 namespace cimpc::hlip {
 
 /// Five leg angles (hip yaw, hip roll, hip pitch, knee, ankle) [rad].
@@ -25,27 +25,44 @@ template <typename Scalar>
 using LegAnglesTpl = Eigen::Matrix<Scalar, 5, 1>;
 using LegAngles = LegAnglesTpl<double>;
 
-/// Leg geometry and limits of the Achilles URDF (models/README.md §1-§2).
+/// A robot's leg geometry and limits, measured from its model (control::make_biped reads the
+/// joint origins, the foot's contact spheres and the URDF limits); nothing here has a default
+/// but the clamp policy, so an unmeasured geometry is an error, not another robot's legs.
 template <typename Scalar>
-struct AchillesLegGeometryTpl {
-  Scalar thigh_length = Scalar(0.275);  ///< [m] L1, hip centre to knee axis
-  Scalar shank_length = Scalar(0.275);  ///< [m] L2, knee axis to ankle axis
+struct LegGeometryTpl {
+  Scalar thigh_length = Scalar(0);  ///< [m] L1, hip centre to knee axis
+  Scalar shank_length = Scalar(0);  ///< [m] L2, knee axis to ankle axis
   /// [m] left hip centre in the torso frame; the right one mirrors y
-  Vector3<Scalar> hip_center_left_T = Vector3<Scalar>(Scalar(0), Scalar(0.090), Scalar(-0.417));
-  /// [m] torso-fixed COM point static_com in the torso frame (HLIP target point, §2)
-  Vector3<Scalar> static_com_T = Vector3<Scalar>(Scalar(-0.001), Scalar(0), Scalar(-0.28));
-  /// [m] height of the foot frame (ankle axis) above the ground with the foot flat: 0.039 + 0.01259
-  Scalar ankle_height = Scalar(0.05159);
+  Vector3<Scalar> hip_center_left_T = Vector3<Scalar>::Zero();
+  /// [m] the torso-fixed point the HLIP's COM stands for, in the torso frame (the HLIP target)
+  Vector3<Scalar> static_com_T = Vector3<Scalar>::Zero();
+  /// [m] height of the foot frame (ankle axis) above the ground with the foot flat
+  Scalar ankle_height = Scalar(0);
   /// [rad] lower joint limits: yaw, roll, pitch, knee, ankle
-  LegAnglesTpl<Scalar> lower_limits =
-      (LegAnglesTpl<Scalar>() << Scalar(-1), Scalar(-1), Scalar(-1.5), Scalar(0), Scalar(-1))
-          .finished();
+  LegAnglesTpl<Scalar> lower_limits = LegAnglesTpl<Scalar>::Zero();
   /// [rad] upper joint limits: yaw, roll, pitch, knee, ankle
-  LegAnglesTpl<Scalar> upper_limits =
-      (LegAnglesTpl<Scalar>() << Scalar(1), Scalar(1), Scalar(1.5), Scalar(2), Scalar(1))
-          .finished();
-  /// [-] clamp policy: the leg length is clamped to this fraction of L1 + L2 (§6.2)
+  LegAnglesTpl<Scalar> upper_limits = LegAnglesTpl<Scalar>::Zero();
+  /// [-] clamp policy: the leg length is clamped to this fraction of L1 + L2
   Scalar max_reach_fraction = Scalar(0.999);
+
+  /// @throws ConfigError when a length is not positive and finite, a limit interval is empty or
+  ///         the knee's does not include a bent knee (the IK's branch is q_k >= 0)
+  void validate() const {
+    using std::isfinite;
+    const auto positive = [](const Scalar& x) { return isfinite(static_cast<double>(x)) && x > Scalar(0); };
+    if (!positive(thigh_length) || !positive(shank_length))
+      throw ConfigError("hlip: leg geometry: thigh and shank lengths must be positive (measure them from the "
+                        "model: control::make_biped)");
+    if (!(ankle_height >= Scalar(0)) || !hip_center_left_T.allFinite() || !static_com_T.allFinite())
+      throw ConfigError("hlip: leg geometry: hip centre, COM point and ankle height must be finite (ankle >= 0)");
+    for (int i = 0; i < 5; ++i)
+      if (!(lower_limits(i) <= upper_limits(i)))
+        throw ConfigError("hlip: leg geometry: joint limit " + std::to_string(i) + " is empty");
+    if (!(upper_limits(3) > Scalar(0)))
+      throw ConfigError("hlip: leg geometry: the knee's upper limit must allow a bent knee (> 0)");
+    if (!(max_reach_fraction > Scalar(0) && max_reach_fraction <= Scalar(1)))
+      throw ConfigError("hlip: leg geometry: max_reach_fraction must be in (0, 1]");
+  }
 
   /// Hip centre of one leg in the torso frame.
   Vector3<Scalar> hip_center_T(Foot side) const {
@@ -53,7 +70,7 @@ struct AchillesLegGeometryTpl {
     if (side == Foot::kRight) p.y() = -p.y();
     return p;
   }
-  /// Shortest hip-to-ankle distance, set by the knee's upper limit (0.297 m for Achilles).
+  /// Shortest hip-to-ankle distance, set by the knee's upper limit.
   Scalar min_reach() const {
     using std::cos;
     using std::sqrt;
@@ -63,7 +80,7 @@ struct AchillesLegGeometryTpl {
   /// Longest hip-to-ankle distance the clamp policy allows, max_reach_fraction (L1 + L2).
   Scalar max_reach() const { return max_reach_fraction * (thigh_length + shank_length); }
 };
-using AchillesLegGeometry = AchillesLegGeometryTpl<double>;
+using LegGeometry = LegGeometryTpl<double>;
 
 /// Ankle position relative to the hip centre and foot orientation, both in the torso frame.
 template <typename Scalar>
@@ -74,10 +91,10 @@ struct LegPoseTpl {
 };
 using LegPose = LegPoseTpl<double>;
 
-/// Closed-form forward kinematics of the leg chain (the forward model of §6.2).
+/// Closed-form forward kinematics of the leg chain (the forward model of docs/walker.md#leg-inverse-kinematics).
 template <typename Scalar>
 LegPoseTpl<Scalar> leg_forward_kinematics(const LegAnglesTpl<Scalar>& q,
-                                          const AchillesLegGeometryTpl<Scalar>& geometry) {
+                                          const LegGeometryTpl<Scalar>& geometry) {
   using std::cos;
   using std::sin;
   internal::check_finite_vector(q, "q_leg");
@@ -94,7 +111,7 @@ LegPoseTpl<Scalar> leg_forward_kinematics(const LegAnglesTpl<Scalar>& q,
 /// What the IK does with a target it cannot reach exactly.
 enum class IkFailurePolicy {
   /// Clamp the leg length to [min_reach, max_reach] and the angles to the joint limits; report
-  /// it in status kClamped (smooth; hlip-reference §6.2 "clamp").
+  /// it in status kClamped (smooth).
   kClamp,
   /// Return status kFailed and all-zero angles, like the original solver; the caller decides
   /// (the reference generator then reuses the previous knot, as coded).
@@ -122,7 +139,7 @@ struct LegIkResultTpl {
 };
 using LegIkResult = LegIkResultTpl<double>;
 
-/// Closed-form leg inverse kinematics (§6.2).
+/// Closed-form leg inverse kinematics (docs/walker.md#leg-inverse-kinematics).
 /// Given d = p_ankle - H_s and the desired foot x axis x_hat (torso frame):
 ///  1. a = normalize(x_hat x d), flipped if a_y < 0 (the common pitch axis);
 ///  2. q_r = asin(a_z), q_y = atan2(-a_x, a_y);
@@ -138,7 +155,7 @@ using LegIkResult = LegIkResultTpl<double>;
 template <typename Scalar>
 LegIkResultTpl<Scalar> leg_inverse_kinematics(const Vector3<std::type_identity_t<Scalar>>& d_T,
                                               const Vector3<std::type_identity_t<Scalar>>& foot_x_T,
-                                              const AchillesLegGeometryTpl<Scalar>& geometry,
+                                              const LegGeometryTpl<Scalar>& geometry,
                                               IkFailurePolicy policy = IkFailurePolicy::kClamp) {
   using std::acos;
   using std::asin;
@@ -147,6 +164,7 @@ LegIkResultTpl<Scalar> leg_inverse_kinematics(const Vector3<std::type_identity_t
   using std::sin;
   internal::check_finite_vector(d_T, "d_T");
   internal::check_finite_vector(foot_x_T, "foot_x_T");
+  geometry.validate();
   const Scalar x_norm = foot_x_T.norm();
   if (!(x_norm > Scalar(0))) throw Error("hlip: leg IK foot_x_T must be nonzero");
   const Vector3<Scalar> x_hat = foot_x_T / x_norm;

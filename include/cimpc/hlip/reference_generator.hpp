@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <array>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -17,54 +18,78 @@
 #include "cimpc/hlip/hlip3d.hpp"
 #include "cimpc/hlip/leg_inverse_kinematics.hpp"
 
-/// Closed-form pieces of the Achilles whole-body reference (hlip-reference §6-§9): task-space
-/// targets per knot from the HLIP plan, leg IK, the base reference from the commands, the
-/// standing reference, the blend, and make_whole_body_reference() that chains them.
-/// Everything is in the cimpc layout (style.md §7):
-///   q = [quat w,x,y,z (0-3), base xyz (4-6), left leg (7-11), left arm (12-15),
-///        right leg (16-20), right arm (21-24)],  nq = 25;
-///   v = [base angular velocity in W (0-2), base linear velocity in W (3-5), joint rates (6-23)],
-///        nv = 24, joint j's rate at v index (q index - 1).
+/// Closed-form pieces of a biped's whole-body reference (docs/walker.md#reference; paper
+/// Sec. III-B, III-C): task-space targets per knot from the HLIP plan, leg IK, the base reference
+/// from the commands, the standing reference, the blend, and make_whole_body_reference() that
+/// chains them. The robot enters as a BodyLayout (where its legs and arms sit in q and v) and a
+/// LegGeometry, both measured from its model by control::make_biped.
 /// No multibody model is needed: the true COM is an input, the feet come from the closed-form
-/// leg kinematics. Every "as coded" behaviour of §15 is an option whose default is the code's.
+/// leg kinematics. Every "as coded" behaviour of the paper's code is an option whose default is
+/// the code's.
 namespace cimpc::hlip {
 
-/// Index layout of the Achilles q and v.
-namespace achilles {
-inline constexpr int kNq = 25;
-inline constexpr int kNv = 24;
-inline constexpr int kQuaternionQ = 0;
-inline constexpr int kBasePositionQ = 4;
-inline constexpr int kLeftLegQ = 7;
-inline constexpr int kLeftArmQ = 12;
-inline constexpr int kRightLegQ = 16;
-inline constexpr int kRightArmQ = 21;
-inline constexpr int kBaseAngularV = 0;
-inline constexpr int kBaseLinearV = 3;
-inline constexpr int kLeftLegV = 6;
-inline constexpr int kLeftArmV = 11;
-inline constexpr int kRightLegV = 15;
-inline constexpr int kRightArmV = 20;
-inline constexpr int kLegSize = 5;
-inline constexpr int kArmSize = 4;
+/// Where a biped's coordinates sit, in cimpc's floating-base layout:
+///   q = [base quaternion w, x, y, z (0-3), base position (4-6), joints (7-)],
+///   v = [base angular velocity in W (0-2), base linear velocity in W (3-5), joint rates (6-)],
+/// every joint with one coordinate, its rate at v index (q index - 1).
+struct BodyLayout {
+  static constexpr int kQuaternionQ = 0;
+  static constexpr int kBasePositionQ = 4;
+  static constexpr int kBaseAngularV = 0;
+  static constexpr int kBaseLinearV = 3;
+  static constexpr int kBaseQ = 7;  ///< base coordinates in q
+  static constexpr int kBaseV = 6;  ///< base coordinates in v
+  static constexpr int kLegSize = 5;
 
-constexpr int leg_q_index(Foot side) { return side == Foot::kLeft ? kLeftLegQ : kRightLegQ; }
-constexpr int leg_v_index(Foot side) { return side == Foot::kLeft ? kLeftLegV : kRightLegV; }
+  int nq = 0, nv = 0;
+  /// q indices of each leg's hip yaw, hip roll, hip pitch, knee, ankle pitch, [left, right]
+  std::array<std::array<int, kLegSize>, 2> leg_q{};
+  std::array<std::vector<int>, 2> arm_q;  ///< q indices of each arm's joints (may be empty)
 
-/// Standing configuration q0 of paper-config.yaml (size 25): base pitched 0.0062 rad at
-/// z = 0.9501, legs (0, -/+0.0002, -0.4752, 1.0012, -0.5245), shoulder pitch 0.0001.
-template <typename Scalar>
-VectorX<Scalar> standing_configuration() {
-  VectorX<Scalar> q(kNq);
-  q << 1.0, -0.0, 0.0031, -0.0,                //
-      0.0, 0.0, 0.9501,                        //
-      0.0, -0.0002, -0.4752, 1.0012, -0.5245,  //
-      0.0001, 0.0, 0.0, 0.0,                   //
-      -0.0, 0.0002, -0.4752, 1.0012, -0.5245,  //
-      0.0001, 0.0, 0.0, 0.0;
-  return q;
+  int num_joints() const { return nq - kBaseQ; }
+  const std::array<int, kLegSize>& leg(Foot side) const { return leg_q[side == Foot::kLeft ? 0 : 1]; }
+  const std::vector<int>& arm(Foot side) const { return arm_q[side == Foot::kLeft ? 0 : 1]; }
+
+  /// @throws ConfigError when the sizes are not a floating base plus one-coordinate joints, or
+  ///         an index is outside the joints or used twice
+  void validate() const {
+    if (nq < kBaseQ + 2 * kLegSize || nv != nq - 1)
+      throw ConfigError("hlip: body layout needs a floating base and one coordinate per joint (nv = nq - 1), got nq = " +
+                        std::to_string(nq) + ", nv = " + std::to_string(nv));
+    std::vector<int> used(static_cast<std::size_t>(nq), 0);
+    const auto take = [&](int i) {
+      if (i < kBaseQ || i >= nq) throw ConfigError("hlip: body layout: q index " + std::to_string(i) + " is not a joint");
+      if (used[static_cast<std::size_t>(i)]++) throw ConfigError("hlip: body layout: q index " + std::to_string(i) + " used twice");
+    };
+    for (int side = 0; side < 2; ++side) {
+      for (const int i : leg_q[static_cast<std::size_t>(side)]) take(i);
+      for (const int i : arm_q[static_cast<std::size_t>(side)]) take(i);
+    }
+  }
+};
+
+/// The five leg angles of one side, gathered from q.
+template <typename Scalar, typename Derived>
+LegAnglesTpl<Scalar> leg_angles(const Eigen::MatrixBase<Derived>& q, const BodyLayout& layout, Foot side) {
+  LegAnglesTpl<Scalar> angles;
+  const auto& idx = layout.leg(side);
+  for (int j = 0; j < BodyLayout::kLegSize; ++j) angles(j) = q(idx[static_cast<std::size_t>(j)]);
+  return angles;
 }
-}  // namespace achilles
+
+/// Writes one side's five leg angles into q.
+template <typename Scalar>
+void set_leg_angles(VectorX<Scalar>& q, const BodyLayout& layout, Foot side, const LegAnglesTpl<Scalar>& angles) {
+  const auto& idx = layout.leg(side);
+  for (int j = 0; j < BodyLayout::kLegSize; ++j) q(idx[static_cast<std::size_t>(j)]) = angles(j);
+}
+
+/// Sets both arms' joints of q to zero.
+template <typename Scalar>
+void zero_arms(VectorX<Scalar>& q, const BodyLayout& layout) {
+  for (const auto& arm : layout.arm_q)
+    for (const int i : arm) q(i) = Scalar(0);
+}
 
 /// (left, right) leg angles.
 template <typename Scalar>
@@ -73,25 +98,25 @@ using LegAnglesPair = LegAnglesPairTpl<double>;
 
 /// Foot-frame poses (ankle axis) of both legs in W from q, by the closed-form leg kinematics:
 /// p_WF = p_WB + R_WB (H_s + d), yaw from R_WB R_TF. Feeds the gait clock (§4.1).
-/// @param q configuration, size 25; its base quaternion must be unit within quaternion_tolerance
+/// @param q configuration, size layout.nq; its base quaternion must be unit within quaternion_tolerance
 ///        (1e-4 by default: the paper's q0 is rounded to 4 decimals, norm 1 + 4.8e-6); the
 ///        rotation is computed from the quaternion divided by its norm
 /// @throws DimensionError on size, NumericalError on non-finite q, Error on a non-unit quaternion
 template <typename Scalar>
 std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> foot_poses_from_configuration(
-    const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q, const AchillesLegGeometryTpl<Scalar>& geometry,
-    const Scalar& quaternion_tolerance = Scalar(1e-4)) {
+    const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q, const BodyLayout& layout,
+    const LegGeometryTpl<Scalar>& geometry, const Scalar& quaternion_tolerance = Scalar(1e-4)) {
   using std::abs;
-  CIMPC_CHECK_SIZE(q.size(), achilles::kNq, "q");
+  CIMPC_CHECK_SIZE(q.size(), layout.nq, "q");
   internal::check_finite_vector(q, "q");
-  const Quaternion4<Scalar> quat = q.template segment<4>(achilles::kQuaternionQ);
+  const Quaternion4<Scalar> quat = q.template segment<4>(BodyLayout::kQuaternionQ);
   CIMPC_CHECK(abs(quat.norm() - Scalar(1)) <= quaternion_tolerance,
               "hlip: base quaternion of q is not unit (norm " << quat.norm() << ")");
   const Matrix3<Scalar> R_WB = internal::quaternion_to_rotation(Quaternion4<Scalar>(quat.normalized()));
-  const Vector3<Scalar> p_WB = q.template segment<3>(achilles::kBasePositionQ);
+  const Vector3<Scalar> p_WB = q.template segment<3>(BodyLayout::kBasePositionQ);
   std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> feet;
   for (Foot side : {Foot::kLeft, Foot::kRight}) {
-    const LegAnglesTpl<Scalar> angles = q.template segment<5>(achilles::leg_q_index(side));
+    const LegAnglesTpl<Scalar> angles = leg_angles<Scalar>(q, layout, side);
     const LegPoseTpl<Scalar> leg = leg_forward_kinematics(angles, geometry);
     FootPoseTpl<Scalar>& foot = side == Foot::kLeft ? feet.first : feet.second;
     foot.p_W = p_WB + R_WB * (geometry.hip_center_T(side) + leg.d_T);
@@ -103,12 +128,12 @@ std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> foot_poses_from_configuratio
 /// World position of the torso-fixed COM point static_com: p_WB + R_WB c_T.
 template <typename Scalar>
 Vector3<Scalar> static_com_position(const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q,
-                                    const AchillesLegGeometryTpl<Scalar>& geometry) {
-  CIMPC_CHECK_SIZE(q.size(), achilles::kNq, "q");
+                                    const BodyLayout& layout, const LegGeometryTpl<Scalar>& geometry) {
+  CIMPC_CHECK_SIZE(q.size(), layout.nq, "q");
   internal::check_finite_vector(q, "q");
-  const Quaternion4<Scalar> quat = q.template segment<4>(achilles::kQuaternionQ);
+  const Quaternion4<Scalar> quat = q.template segment<4>(BodyLayout::kQuaternionQ);
   CIMPC_CHECK(quat.norm() > Scalar(0), "hlip: base quaternion of q is zero");
-  return q.template segment<3>(achilles::kBasePositionQ) +
+  return q.template segment<3>(BodyLayout::kBasePositionQ) +
          internal::quaternion_to_rotation(Quaternion4<Scalar>(quat.normalized())) *
              geometry.static_com_T;
 }
@@ -133,7 +158,7 @@ using KnotTargets = KnotTargetsTpl<double>;
 /// curve, each foot flat with its planned heading (all psi_st unless turns are planned).
 template <typename Scalar>
 KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot,
-                                    const AchillesLegGeometryTpl<Scalar>& geometry) {
+                                    const LegGeometryTpl<Scalar>& geometry) {
   KnotTargetsTpl<Scalar> out;
   const Scalar& yaw = knot.yaw;
   out.yaw = yaw;
@@ -153,7 +178,7 @@ KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot,
 /// when the foot heads with the torso).
 template <typename Scalar>
 LegIkResultTpl<Scalar> knot_leg_ik(const KnotTargetsTpl<Scalar>& targets, Foot side,
-                                   const AchillesLegGeometryTpl<Scalar>& geometry,
+                                   const LegGeometryTpl<Scalar>& geometry,
                                    IkFailurePolicy policy) {
   const Vector3<Scalar>& p_foot = side == Foot::kLeft ? targets.p_left_foot_W
                                                       : targets.p_right_foot_W;
@@ -180,8 +205,8 @@ enum class BaseReferenceMode {
 
 /// Base-height reference convention (§7).
 enum class BaseHeightConvention {
-  kAsCoded,         ///< z0 + 0.28: z0 read as height above the floor
-  kAnkleCorrected,  ///< z0 + 0.28 + ankle height 0.05159: consistent with the leg angles
+  kAsCoded,         ///< z0 - c_T,z: z0 read as height above the floor
+  kAnkleCorrected,  ///< z0 - c_T,z + ankle height: consistent with the leg angles
 };
 
 /// What the generator does when a knot's leg IK fails (§6.2).
@@ -217,7 +242,7 @@ struct ReferenceOptionsTpl {
 };
 using ReferenceOptions = ReferenceOptionsTpl<double>;
 
-/// N + 1 knots of q (size 25) and v (size 24).
+/// N + 1 knots of q (size nq) and v (size nv).
 template <typename Scalar>
 struct ReferenceTrajectoryTpl {
   std::vector<VectorX<Scalar>> q;
@@ -235,7 +260,8 @@ struct BaseReferenceKnotTpl {
 };
 using BaseReferenceKnot = BaseReferenceKnotTpl<double>;
 
-/// Base reference at t_i (§7). The height is z0 + 0.28 (as coded) or z0 + 0.28 + ankle height.
+/// Base reference at t_i (§7). The height is z0 - c_T,z (as coded) or z0 - c_T,z + ankle height,
+/// c_T the torso-fixed COM point (LegGeometry::static_com_T).
 /// @param x0, y0 measured base position [m]; yaw_stance psi_st (gamepad and turning modes)
 /// @param phase time since the current step began [s] (turning mode)
 template <typename Scalar>
@@ -244,7 +270,7 @@ BaseReferenceKnotTpl<Scalar> base_reference_knot(const Scalar& t_i, const Scalar
                                                  const HlipCommandTpl<Scalar>& command,
                                                  const Scalar& yaw_stance,
                                                  const ReferenceOptionsTpl<Scalar>& options,
-                                                 const AchillesLegGeometryTpl<Scalar>& geometry,
+                                                 const LegGeometryTpl<Scalar>& geometry,
                                                  const Scalar& phase = Scalar(0)) {
   using std::abs;
   using std::sin;
@@ -283,18 +309,21 @@ template <typename Scalar>
 std::vector<VectorX<Scalar>> finite_difference_velocities(const std::vector<VectorX<Scalar>>& q,
                                                           const Scalar& dt) {
   const std::size_t n = q.size();
-  std::vector<VectorX<Scalar>> v(n, VectorX<Scalar>::Zero(achilles::kNv));
+  const Eigen::Index nq = n > 0 ? q.front().size() : BodyLayout::kBaseQ;
+  CIMPC_CHECK(nq >= BodyLayout::kBaseQ, "hlip: finite differences need a floating base, got nq = " << nq);
+  const Eigen::Index joints = nq - BodyLayout::kBaseQ;
+  std::vector<VectorX<Scalar>> v(n, VectorX<Scalar>::Zero(nq - 1));
   for (std::size_t k = 0; k + 1 < n; ++k) {
-    const Quaternion4<Scalar> qa = q[k].template segment<4>(achilles::kQuaternionQ);
-    const Quaternion4<Scalar> qb = q[k + 1].template segment<4>(achilles::kQuaternionQ);
-    v[k].template segment<3>(achilles::kBaseAngularV) =
+    const Quaternion4<Scalar> qa = q[k].template segment<4>(BodyLayout::kQuaternionQ);
+    const Quaternion4<Scalar> qb = q[k + 1].template segment<4>(BodyLayout::kQuaternionQ);
+    v[k].template segment<3>(BodyLayout::kBaseAngularV) =
         internal::quaternion_log(internal::quaternion_multiply(qb, internal::quaternion_conjugate(qa))) /
         dt;
-    v[k].template segment<3>(achilles::kBaseLinearV) =
-        (q[k + 1].template segment<3>(achilles::kBasePositionQ) -
-         q[k].template segment<3>(achilles::kBasePositionQ)) /
+    v[k].template segment<3>(BodyLayout::kBaseLinearV) =
+        (q[k + 1].template segment<3>(BodyLayout::kBasePositionQ) -
+         q[k].template segment<3>(BodyLayout::kBasePositionQ)) /
         dt;
-    v[k].template tail<18>() = (q[k + 1].template tail<18>() - q[k].template tail<18>()) / dt;
+    v[k].tail(joints) = (q[k + 1].tail(joints) - q[k].tail(joints)) / dt;
   }
   if (n >= 2) v[n - 1] = v[n - 2];
   return v;
@@ -303,14 +332,14 @@ std::vector<VectorX<Scalar>> finite_difference_velocities(const std::vector<Vect
 /// Standing reference x_S (§8): q_standing's legs, arms per option, base per §7 at every knot;
 /// velocity zero except the commanded base linear velocity (and, with kFromBaseReference, the
 /// base angular velocity of the turning base quaternion).
-/// @param q_standing standing configuration, size 25 (e.g. achilles::standing_configuration())
+/// @param q_standing standing configuration, size layout.nq
 template <typename Scalar>
 ReferenceTrajectoryTpl<Scalar> make_standing_reference(
     const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing, const Scalar& x0, const Scalar& y0,
     const HlipCommandTpl<Scalar>& command, const Scalar& yaw_stance,
-    const ReferenceOptionsTpl<Scalar>& options, const AchillesLegGeometryTpl<Scalar>& geometry,
+    const ReferenceOptionsTpl<Scalar>& options, const BodyLayout& layout, const LegGeometryTpl<Scalar>& geometry,
     const Scalar& phase = Scalar(0)) {
-  CIMPC_CHECK_SIZE(q_standing.size(), achilles::kNq, "q_standing");
+  CIMPC_CHECK_SIZE(q_standing.size(), layout.nq, "q_standing");
   internal::check_finite_vector(q_standing, "q_standing");
   internal::check_finite(x0, "x0");
   internal::check_finite(y0, "y0");
@@ -321,26 +350,23 @@ ReferenceTrajectoryTpl<Scalar> make_standing_reference(
   ReferenceTrajectoryTpl<Scalar> out;
   const int n = options.num_intervals + 1;
   out.q.assign(static_cast<std::size_t>(n), q_standing);
-  out.v.assign(static_cast<std::size_t>(n), VectorX<Scalar>::Zero(achilles::kNv));
+  out.v.assign(static_cast<std::size_t>(n), VectorX<Scalar>::Zero(layout.nv));
   for (int i = 0; i < n; ++i) {
     VectorX<Scalar>& q = out.q[static_cast<std::size_t>(i)];
     VectorX<Scalar>& v = out.v[static_cast<std::size_t>(i)];
     const auto base = base_reference_knot(Scalar(i) * options.dt, x0, y0, command, yaw_stance,
                                           options, geometry, phase);
-    q.template segment<4>(achilles::kQuaternionQ) = base.quat;
-    q.template segment<3>(achilles::kBasePositionQ) = base.p_W;
-    if (options.arms == ArmReference::kZero) {
-      q.template segment<4>(achilles::kLeftArmQ).setZero();
-      q.template segment<4>(achilles::kRightArmQ).setZero();
-    }
-    v.template segment<3>(achilles::kBaseLinearV) = base.v_W;
+    q.template segment<4>(BodyLayout::kQuaternionQ) = base.quat;
+    q.template segment<3>(BodyLayout::kBasePositionQ) = base.p_W;
+    if (options.arms == ArmReference::kZero) zero_arms(q, layout);
+    v.template segment<3>(BodyLayout::kBaseLinearV) = base.v_W;
   }
   if (options.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
     const auto v_base = finite_difference_velocities(out.q, options.dt);
     for (int i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
-      out.v[k].template segment<3>(achilles::kBaseAngularV) =
-          v_base[k].template segment<3>(achilles::kBaseAngularV);
+      out.v[k].template segment<3>(BodyLayout::kBaseAngularV) =
+          v_base[k].template segment<3>(BodyLayout::kBaseAngularV);
     }
   }
   return out;
@@ -365,11 +391,11 @@ using HlipReference = HlipReferenceTpl<double>;
 template <typename Scalar>
 HlipReferenceTpl<Scalar> make_hlip_reference(
     const HybridSolutionTpl<Scalar>& plan, const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q_standing,
-    const Scalar& x0, const Scalar& y0, const ReferenceOptionsTpl<Scalar>& options,
-    const AchillesLegGeometryTpl<Scalar>& geometry,
+    const Scalar& x0, const Scalar& y0, const ReferenceOptionsTpl<Scalar>& options, const BodyLayout& layout,
+    const LegGeometryTpl<Scalar>& geometry,
     const std::optional<LegAnglesPairTpl<std::type_identity_t<Scalar>>>& previous_legs =
         std::nullopt) {
-  CIMPC_CHECK_SIZE(q_standing.size(), achilles::kNq, "q_standing");
+  CIMPC_CHECK_SIZE(q_standing.size(), layout.nq, "q_standing");
   CIMPC_CHECK_SIZE(plan.knots.size(), options.num_intervals + 1, "plan.knots");
   const HlipCommandTpl<Scalar>& command = plan.command.command;
   const IkFailurePolicy policy = options.ik_failure == IkFailureHandling::kClamp
@@ -380,8 +406,8 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
   const std::size_t n = plan.knots.size();
   std::vector<VectorX<Scalar>>& q = out.trajectory.q;
   q.assign(n, q_standing);
-  LegAnglesTpl<Scalar> last_left = q_standing.template segment<5>(achilles::kLeftLegQ);
-  LegAnglesTpl<Scalar> last_right = q_standing.template segment<5>(achilles::kRightLegQ);
+  LegAnglesTpl<Scalar> last_left = leg_angles<Scalar>(q_standing, layout, Foot::kLeft);
+  LegAnglesTpl<Scalar> last_right = leg_angles<Scalar>(q_standing, layout, Foot::kRight);
   if (previous_legs) {
     last_left = previous_legs->first;
     last_right = previous_legs->second;
@@ -390,12 +416,9 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     // task-space targets and the IK torso pose (§6.1)
     const KnotTargetsTpl<Scalar> targets = knot_targets(plan.knots[k], geometry);
     out.targets.push_back(targets);
-    q[k].template segment<4>(achilles::kQuaternionQ) = targets.quat_torso;
-    q[k].template segment<3>(achilles::kBasePositionQ) = targets.p_torso_W;
-    if (options.arms == ArmReference::kZero) {
-      q[k].template segment<4>(achilles::kLeftArmQ).setZero();
-      q[k].template segment<4>(achilles::kRightArmQ).setZero();
-    }
+    q[k].template segment<4>(BodyLayout::kQuaternionQ) = targets.quat_torso;
+    q[k].template segment<3>(BodyLayout::kBasePositionQ) = targets.p_torso_W;
+    if (options.arms == ArmReference::kZero) zero_arms(q[k], layout);
     // leg IK with the failure policy (§6.2)
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       const LegIkResultTpl<Scalar> ik = knot_leg_ik(targets, side, geometry, policy);
@@ -406,7 +429,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
         if (ik.status == IkStatus::kClamped) ++out.ik_clamped;
         last = ik.q;
       }
-      q[k].template segment<5>(achilles::leg_q_index(side)) = last;
+      set_leg_angles(q[k], layout, side, last);
       (side == Foot::kLeft ? out.left_status : out.right_status).push_back(ik.status);
     }
   }
@@ -418,28 +441,29 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
   for (std::size_t k = 0; k < n; ++k) {
     const auto base = base_reference_knot(Scalar(k) * options.dt, x0, y0, command, plan.yaw,
                                           options, geometry, plan.knots.front().phase);
-    q[k].template segment<4>(achilles::kQuaternionQ) = base.quat;
-    q[k].template segment<3>(achilles::kBasePositionQ) = base.p_W;
-    out.trajectory.v[k].template segment<3>(achilles::kBaseLinearV) = base.v_W;
+    q[k].template segment<4>(BodyLayout::kQuaternionQ) = base.quat;
+    q[k].template segment<3>(BodyLayout::kBasePositionQ) = base.p_W;
+    out.trajectory.v[k].template segment<3>(BodyLayout::kBaseLinearV) = base.v_W;
   }
   if (options.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
     const auto v_base = finite_difference_velocities(q, options.dt);
     for (std::size_t k = 0; k < n; ++k) {
-      out.trajectory.v[k].template segment<3>(achilles::kBaseAngularV) =
-          v_base[k].template segment<3>(achilles::kBaseAngularV);
+      out.trajectory.v[k].template segment<3>(BodyLayout::kBaseAngularV) =
+          v_base[k].template segment<3>(BodyLayout::kBaseAngularV);
     }
   }
   return out;
 }
 
-/// x_ref = alpha x_H + (1 - alpha) x_S on the base and leg entries (q 0-11, 16-20; v 0-10,
-/// 15-19); the arms are taken from the standing reference (§9). The blended quaternion is
-/// renormalized, a no-op when both are equal, which §7 makes the case.
+/// x_ref = alpha x_H + (1 - alpha) x_S on the base and leg entries; every other joint (the arms)
+/// is taken from the standing reference (§9). The blended quaternion is renormalized, a no-op
+/// when both are equal, which §7 makes the case.
 /// @param alpha blend weight in [0, 1]
 template <typename Scalar>
 ReferenceTrajectoryTpl<Scalar> blend_references(const Scalar& alpha,
                                                 const ReferenceTrajectoryTpl<Scalar>& hlip,
-                                                const ReferenceTrajectoryTpl<Scalar>& standing) {
+                                                const ReferenceTrajectoryTpl<Scalar>& standing,
+                                                const BodyLayout& layout) {
   internal::check_finite(alpha, "alpha");
   CIMPC_CHECK(alpha >= Scalar(0) && alpha <= Scalar(1), "hlip: alpha must be in [0, 1]");
   CIMPC_CHECK_SIZE(hlip.q.size(), standing.q.size(), "hlip.q");
@@ -450,15 +474,19 @@ ReferenceTrajectoryTpl<Scalar> blend_references(const Scalar& alpha,
     dst.segment(start, size) = alpha * h.segment(start, size) + (Scalar(1) - alpha) * s.segment(start, size);
   };
   for (std::size_t k = 0; k < out.q.size(); ++k) {
-    CIMPC_CHECK_SIZE(hlip.q[k].size(), achilles::kNq, "hlip.q[k]");
-    CIMPC_CHECK_SIZE(standing.q[k].size(), achilles::kNq, "standing.q[k]");
-    CIMPC_CHECK_SIZE(hlip.v[k].size(), achilles::kNv, "hlip.v[k]");
-    CIMPC_CHECK_SIZE(standing.v[k].size(), achilles::kNv, "standing.v[k]");
-    mix(out.q[k], hlip.q[k], standing.q[k], 0, 12);
-    mix(out.q[k], hlip.q[k], standing.q[k], achilles::kRightLegQ, achilles::kLegSize);
-    mix(out.v[k], hlip.v[k], standing.v[k], 0, 11);
-    mix(out.v[k], hlip.v[k], standing.v[k], achilles::kRightLegV, achilles::kLegSize);
-    out.q[k].template segment<4>(achilles::kQuaternionQ).normalize();
+    CIMPC_CHECK_SIZE(hlip.q[k].size(), layout.nq, "hlip.q[k]");
+    CIMPC_CHECK_SIZE(standing.q[k].size(), layout.nq, "standing.q[k]");
+    CIMPC_CHECK_SIZE(hlip.v[k].size(), layout.nv, "hlip.v[k]");
+    CIMPC_CHECK_SIZE(standing.v[k].size(), layout.nv, "standing.v[k]");
+    mix(out.q[k], hlip.q[k], standing.q[k], 0, BodyLayout::kBaseQ);
+    mix(out.v[k], hlip.v[k], standing.v[k], 0, BodyLayout::kBaseV);
+    for (const auto& leg : layout.leg_q) {
+      for (const int i : leg) {
+        mix(out.q[k], hlip.q[k], standing.q[k], i, 1);
+        mix(out.v[k], hlip.v[k], standing.v[k], i - 1, 1);
+      }
+    }
+    out.q[k].template segment<4>(BodyLayout::kQuaternionQ).normalize();
   }
   return out;
 }
@@ -466,8 +494,8 @@ ReferenceTrajectoryTpl<Scalar> blend_references(const Scalar& alpha,
 /// Measured state given to the generator.
 template <typename Scalar>
 struct MeasuredStateTpl {
-  VectorX<Scalar> q;  ///< size 25; only the base position (x0, y0) is read
-  VectorX<Scalar> v;  ///< size 24; base velocities for phi (indices 2, 3, 4)
+  VectorX<Scalar> q;  ///< size nq; only the base position (x0, y0) is read
+  VectorX<Scalar> v;  ///< size nv; base velocities for phi (indices 2, 3, 4)
   Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();  ///< [m] true whole-body COM
   Vector3<Scalar> v_com_W = Vector3<Scalar>::Zero();  ///< [m/s] its velocity
 };
@@ -478,15 +506,17 @@ template <typename Scalar>
 struct ReferenceGeneratorParametersTpl {
   Hlip3dParametersTpl<Scalar> hlip;
   BlendParametersTpl<Scalar> blend;
-  AchillesLegGeometryTpl<Scalar> geometry;
   ReferenceOptionsTpl<Scalar> options;
+  /// the robot, measured from its model (control::make_biped)
+  BodyLayout layout;
+  LegGeometryTpl<Scalar> geometry;
 };
 using ReferenceGeneratorParameters = ReferenceGeneratorParametersTpl<double>;
 
 /// The whole-body reference and everything computed on the way.
 template <typename Scalar>
 struct WholeBodyReferenceTpl {
-  ReferenceTrajectoryTpl<Scalar> reference;  ///< x_ref: N + 1 knots of q (25) and v (24)
+  ReferenceTrajectoryTpl<Scalar> reference;  ///< x_ref: N + 1 knots of q and v
   ReferenceTrajectoryTpl<Scalar> hlip;       ///< x_H
   ReferenceTrajectoryTpl<Scalar> standing;   ///< x_S
   HybridSolutionTpl<Scalar> plan;            ///< the HLIP plan (command report inside)
@@ -508,7 +538,7 @@ using WholeBodyReference = WholeBodyReferenceTpl<double>;
 /// its outputs: call it once per controller tick, not inside solver iterations.
 /// Where state noise enters is the caller's choice: as coded, the noisy state goes here (and to
 /// the clock) while the MPC starts from the clean one (§13.6).
-/// @param q_standing standing configuration, size 25
+/// @param q_standing standing configuration, size params.layout.nq
 /// @throws DimensionError on sizes, NumericalError on non-finite input, ConfigError on settings
 template <typename Scalar>
 WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
@@ -517,8 +547,9 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
     const ReferenceGeneratorParametersTpl<Scalar>& params,
     const std::optional<LegAnglesPairTpl<std::type_identity_t<Scalar>>>& previous_legs =
         std::nullopt) {
-  CIMPC_CHECK_SIZE(measured.q.size(), achilles::kNq, "measured.q");
-  CIMPC_CHECK_SIZE(measured.v.size(), achilles::kNv, "measured.v");
+  params.layout.validate();
+  CIMPC_CHECK_SIZE(measured.q.size(), params.layout.nq, "measured.q");
+  CIMPC_CHECK_SIZE(measured.v.size(), params.layout.nv, "measured.v");
   internal::check_finite_vector(measured.q, "measured.q");
   internal::check_finite_vector(measured.v, "measured.v");
   const ReferenceOptionsTpl<Scalar>& options = params.options;
@@ -530,15 +561,15 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   }
 
   WholeBodyReferenceTpl<Scalar> out;
-  const Scalar x0 = measured.q(achilles::kBasePositionQ);
-  const Scalar y0 = measured.q(achilles::kBasePositionQ + 1);
+  const Scalar x0 = measured.q(BodyLayout::kBasePositionQ);
+  const Scalar y0 = measured.q(BodyLayout::kBasePositionQ + 1);
 
   // HLIP plan over the horizon (§4.4) and the HLIP reference (§6-§7)
   out.plan = plan_horizon(clock, measured.p_com_W, measured.v_com_W, command,
                           options.num_intervals, options.dt, params.hlip);
   const HlipCommandTpl<Scalar>& cmd = out.plan.command.command;
   HlipReferenceTpl<Scalar> hlip =
-      make_hlip_reference(out.plan, q_standing, x0, y0, options, params.geometry, previous_legs);
+      make_hlip_reference(out.plan, q_standing, x0, y0, options, params.layout, params.geometry, previous_legs);
   out.hlip = std::move(hlip.trajectory);
   out.targets = std::move(hlip.targets);
   out.left_ik_status = std::move(hlip.left_status);
@@ -548,21 +579,21 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
 
   // standing reference (§8)
   out.standing =
-      make_standing_reference(q_standing, x0, y0, cmd, out.plan.yaw, options, params.geometry,
+      make_standing_reference(q_standing, x0, y0, cmd, out.plan.yaw, options, params.layout, params.geometry,
                               out.plan.knots.front().phase);
 
   // blend weight from commands and measured base velocities (§9)
-  out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(achilles::kBaseLinearV),
-                      measured.v(achilles::kBaseLinearV + 1),
-                      measured.v(achilles::kBaseAngularV + 2), params.hlip.command_limits,
+  out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(BodyLayout::kBaseLinearV),
+                      measured.v(BodyLayout::kBaseLinearV + 1),
+                      measured.v(BodyLayout::kBaseAngularV + 2), params.hlip.command_limits,
                       params.blend);
   out.alpha = options.alpha_override ? *options.alpha_override
                                      : blend_alpha(out.phi, params.blend.rho1, params.blend.rho2);
-  out.reference = blend_references(out.alpha, out.hlip, out.standing);
+  out.reference = blend_references(out.alpha, out.hlip, out.standing, params.layout);
 
   const VectorX<Scalar>& q_last = out.hlip.q.back();
-  out.last_legs = {q_last.template segment<5>(achilles::kLeftLegQ),
-                   q_last.template segment<5>(achilles::kRightLegQ)};
+  out.last_legs = {leg_angles<Scalar>(q_last, params.layout, Foot::kLeft),
+                   leg_angles<Scalar>(q_last, params.layout, Foot::kRight)};
   return out;
 }
 

@@ -1,10 +1,9 @@
 #pragma once
 
-// Reads a biped description file (docs/walker.md#robot-description), e.g.
-// examples/achilles/achilles.yaml:
+// Reads a biped description file (docs/walker.md#robot-description):
 //
-//   name: achilles
-//   urdf: achilles.urdf                 # relative to this file
+//   name: my_biped
+//   urdf: my_biped.urdf                 # relative to this file
 //   legs:                               # hip yaw, hip roll, hip pitch, knee, ankle pitch
 //     left:  {joints: [...], foot: left_foot}
 //     right: {joints: [...], foot: right_foot}
@@ -13,9 +12,15 @@
 //     right: [...]
 //   contact_spheres:                    # every sphere of the model: its side and role
 //     left_foot_heel: {side: left, role: heel}
+//   standing:                           # the standing configuration
+//     base_position: [0, 0, 0.95]       # [m]
+//     base_quaternion: [1, 0, 0, 0]     # w x y z, normalized
+//     joints: {left_knee_pitch_joint: 1.0, ...}   # by name; absent joints are 0
+//   com_frame: static_com               # optional: the HLIP's COM point (a frame on the base)
 //
 // The names are checked against a model by resolve_biped (multibody/biped_description.hpp).
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +45,7 @@ inline std::vector<std::string> names(const YamlNode& node) {
 /// @throws YamlError naming file, line and key
 inline BipedDescription read_biped_description(const YamlNode& root) {
   using internal::biped_yaml::names;
-  const YamlMap top = root.as_map({"name", "urdf", "legs", "arms", "contact_spheres"});
+  const YamlMap top = root.as_map({"name", "urdf", "legs", "arms", "contact_spheres", "standing", "com_frame"});
   BipedDescription d;
   d.name = top.get<std::string>("name", "");
   if (top.has("urdf")) d.urdf = cimpc::internal::trajopt::resolve_path(root.file(), top.get<std::string>("urdf"));
@@ -70,6 +75,22 @@ inline BipedDescription read_biped_description(const YamlNode& root) {
         "role", {{"heel", SphereRole::kHeel}, {"toe", SphereRole::kToe}, {"hand", SphereRole::kHand}});
     d.spheres.push_back(e);
   }
+  const YamlMap standing = top.at("standing").as_map({"base_position", "base_quaternion", "joints"});
+  d.standing.base_position = standing.get<Eigen::Vector3d>("base_position");
+  d.standing.base_quaternion = standing.get<Eigen::Vector4d>("base_quaternion");
+  const double norm = d.standing.base_quaternion.norm();
+  if (!(std::abs(norm - 1.0) < 1e-3))
+    standing.fail("base_quaternion", "is not unit (norm " + std::to_string(norm) + "; w x y z, normalized on reading)");
+  if (auto joints = standing.find("joints")) {
+    if (!joints->raw().IsNull()) {
+      if (!joints->is_map()) joints->fail("must map joint names to values");
+      for (auto it = joints->raw().begin(); it != joints->raw().end(); ++it) {
+        const std::string joint = it->first.Scalar();
+        d.standing.joints.emplace_back(joint, joints->child(it->second, joints->path() + "." + joint).as<double>());
+      }
+    }
+  }
+  d.com_frame = top.get<std::string>("com_frame", "");
   return d;
 }
 

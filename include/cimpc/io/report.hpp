@@ -288,7 +288,7 @@ inline nlohmann::json replay_json(const Model& model, const Environment& environ
   }
   R["frames"] = std::move(frames);
   // the camera frames the robot of the first frame: aimed at the centre of its points, at a
-  // distance that scales with their spread (3.4 m for the 1.1 m tall Achilles)
+  // distance that scales with their spread (3.4 m for a 1.1 m tall biped)
   {
     Eigen::VectorXd q0 = q.front();
     if (model.joint_type[1] == JointType::kFree && q0.head<4>().norm() > 0) q0.head<4>().normalize();

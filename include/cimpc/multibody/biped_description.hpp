@@ -2,14 +2,20 @@
 
 // What a walking controller needs to know about a biped, by name: per side the leg joints (in
 // the order hip yaw, hip roll, hip pitch, knee, ankle pitch), the foot frame and the arm
-// joints; the role of every contact sphere (heel, toe, hand). Written next to the robot in a
+// joints; the role of every contact sphere (heel, toe, hand); the standing configuration (a
+// named reference configuration, like an SRDF group state); optionally the torso-fixed frame
+// the reduced-order model's COM stands for. Written next to the robot in a
 // YAML file (io/biped_yaml.hpp, docs/walker.md#robot-description) and resolved against the
 // Model: every name must exist and have the right kind, so a URDF that does not match its
 // description is a named error, not a robot that falls at t = 0.
 
 #include <array>
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/multibody/joint.hpp"
@@ -55,12 +61,28 @@ struct SphereRoleEntry {
   SphereRole role = SphereRole::kHeel;
 };
 
-/// A biped: a floating base, two sides, the roles of its contact spheres.
+/// A configuration by name: the base pose and joint angles, every joint not named at 0.
+struct ReferenceConfiguration {
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  ///< [m]
+  /// w, x, y, z; unit within 1e-3 (values rounded to 1e-4 are accepted), normalized on resolving
+  Eigen::Vector4d base_quaternion = Eigen::Vector4d(1, 0, 0, 0);
+  std::vector<std::pair<std::string, double>> joints;  ///< [rad] (or [m] for a prismatic joint)
+};
+
+/// A biped: a floating base, two sides, the roles of its contact spheres, its standing pose.
 struct BipedDescription {
   std::string name;
   std::string urdf;  ///< the robot file it describes (a path; empty when the file names none)
   std::array<BipedSideDescription, 2> sides;  ///< [left, right]
   std::vector<SphereRoleEntry> spheres;       ///< every contact sphere of the model, once
+  ReferenceConfiguration standing;            ///< where every walk starts and the MPC returns to
+  /// a frame fixed to the base body whose origin the HLIP's COM stands for; empty: the
+  /// whole-body COM of the standing configuration, expressed in the base frame
+  std::string com_frame;
+
+  // resolved
+  Eigen::VectorXd q_standing;  ///< the standing configuration, size nq
+  int com_frame_id = -1;       ///< -1 when com_frame is empty
 
   const BipedSideDescription& side(Side s) const { return sides[static_cast<std::size_t>(s)]; }
 };
@@ -101,6 +123,40 @@ inline void resolve_biped(const Model& model, BipedDescription& description) {
     for (const std::string& j : d.arm_joints) resolve_joint(j, side + " arm", d.arm_q, d.arm_v);
     d.foot_frame_id = model.find_frame(d.foot_frame);
     if (d.foot_frame_id < 0) fail(side + " foot: the model has no frame '" + d.foot_frame + "'");
+  }
+  // the standing configuration: base pose, then the named joints
+  const ReferenceConfiguration& standing = description.standing;
+  if (!standing.base_position.allFinite() || !standing.base_quaternion.allFinite())
+    fail("standing: the base pose must be finite");
+  const double norm = standing.base_quaternion.norm();
+  if (!(std::abs(norm - 1.0) < 1e-3))
+    fail("standing: the base quaternion is not unit (norm " + std::to_string(norm) + ")");
+  Eigen::VectorXd& q = description.q_standing;
+  q = Eigen::VectorXd::Zero(model.nq);
+  const int base_q = model.idx_q[1];
+  q.segment<4>(base_q) = standing.base_quaternion;
+  q.segment<4>(base_q) /= norm;
+  q.segment<3>(base_q + 4) = standing.base_position;
+  std::vector<int> set(static_cast<std::size_t>(model.nbodies), 0);
+  for (const auto& [joint, value] : standing.joints) {
+    const int b = model.find_joint(joint);
+    if (b < 0) fail("standing: the model has no joint '" + joint + "'");
+    if (model.nq_joint[b] != 1) fail("standing: joint '" + joint + "' has " + std::to_string(model.nq_joint[b]) +
+                                     " coordinates, a value sets one");
+    if (set[static_cast<std::size_t>(b)]++) fail("standing: joint '" + joint + "' is named twice");
+    if (!std::isfinite(value)) fail("standing: joint '" + joint + "' is not finite");
+    const int i = model.idx_q[b];
+    if (value < model.lower_position_limit[i] || value > model.upper_position_limit[i])
+      fail("standing: joint '" + joint + "' = " + std::to_string(value) + " is outside its limits [" +
+           std::to_string(model.lower_position_limit[i]) + ", " + std::to_string(model.upper_position_limit[i]) + "]");
+    q[i] = value;
+  }
+  description.com_frame_id = -1;
+  if (!description.com_frame.empty()) {
+    description.com_frame_id = model.find_frame(description.com_frame);
+    if (description.com_frame_id < 0) fail("com_frame: the model has no frame '" + description.com_frame + "'");
+    if (model.frames[static_cast<std::size_t>(description.com_frame_id)].body != 1)
+      fail("com_frame: frame '" + description.com_frame + "' is not fixed to the base body");
   }
   std::vector<int> roles(model.contact_spheres.size(), 0);
   for (const SphereRoleEntry& e : description.spheres) {

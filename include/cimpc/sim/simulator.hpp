@@ -28,7 +28,7 @@ namespace cimpc::sim {
 /// velocity, lambda_n = dt max(0, -k (phi + dt u_n) - c u_n), with Coulomb friction
 /// |lambda_t| <= mu lambda_n that can stick (u_t = 0). The coupled contacts are solved by
 /// projected Gauss-Seidel on the Delassus operator W = J (M + dt D)^-1 J^T, so friction and
-/// damping are implicit and the step is stable at 1 kHz for Achilles (simulator-notes.md).
+/// damping are implicit and the step is stable at 1 kHz for the example biped (docs/simulator.md).
 /// This is deliberately not the optimizer's smooth force-at-a-distance model.
 class Simulator final : public SimulatorInterface {
  public:

@@ -73,7 +73,7 @@ struct MujocoParameters {
   }
 };
 
-/// Settings of the simulators (docs/simulator.md sizes them for Achilles). The contact_*
+/// Settings of the simulators (docs/simulator.md sizes them for the example biped). The contact_*
 /// entries are the built-in engine's; friction, limits and the time step are both engines'.
 struct SimulatorParameters {
   SimulatorEngine engine = SimulatorEngine::kBuiltin;
