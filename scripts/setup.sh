@@ -3,8 +3,10 @@
 # required package is already installed, apt is not touched, so reruns take well under a second.
 set -euo pipefail
 
+# clang: the sanitizer build of scripts/test.sh (it compiles the tests in half GCC's time) and
+# the libFuzzer targets of scripts/fuzz.sh
 required=(
-  build-essential cmake ninja-build pkg-config
+  build-essential clang cmake ninja-build pkg-config
   libeigen3-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libsuitesparse-dev
   libmujoco-dev catch2 libbenchmark-dev libcli11-dev
 )

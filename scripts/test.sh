@@ -2,7 +2,7 @@
 # Sets up the machine, builds everything with assertions on and runs every CTest test.
 #
 #   bash scripts/test.sh                    # build/ : RelWithDebInfo (-O2, asserts on)
-#   CIMPC_SANITIZE=1 bash scripts/test.sh   # build-asan/ : Debug -O1, ASan + UBSan, no packaging
+#   CIMPC_SANITIZE=1 bash scripts/test.sh   # build-asan/ : clang, -O1, ASan + UBSan, no packaging
 #
 # Environment: CIMPC_WERROR=ON turns warnings into errors (CI), CIMPC_REQUIRE_OPTIONAL=1 makes
 # every optional part required (MuJoCo at configure time; Chromium, node, matplotlib in the
@@ -26,13 +26,16 @@ bash scripts/setup.sh
 if [[ "$sanitize" == 1 ]]; then
   build_dir="${CIMPC_BUILD_DIR:-build-asan}"
   config_args=(
+    # clang compiles the template-heavy tests in about half GCC's time under the sanitizers
+    # (cimpc_test_contact: 83 s against 181 s), and a second compiler finds what one does not
+    -DCMAKE_CXX_COMPILER="${CIMPC_SANITIZE_CXX:-clang++}"
     -DCMAKE_BUILD_TYPE=Debug
     # -g1: line tables are enough for sanitizer reports and cost far less than -g here.
     "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1"
     -DCIMPC_SANITIZE=ON
     -DCIMPC_TEST_PACKAGING=OFF
     # Benchmarks and examples are built and run by the main job; under the sanitizers they
-    # would only cost build time (the CI budget is 30 minutes on 2 cores).
+    # would only cost build time (the CI budget is 45 minutes on 2 cores).
     -DCIMPC_BUILD_BENCHMARKS=OFF
     -DCIMPC_BUILD_EXAMPLES=OFF
   )

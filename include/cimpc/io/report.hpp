@@ -377,7 +377,7 @@ inline nlohmann::json trajopt_report_json(const Model& model, const Environment&
   }
   if (!it.empty()) {
     nlohmann::json p = plot("cost", "Cost per iteration", "iteration", "cost", false, it, 12);
-    p["series"] = {series("cost", cost, 12, "#1f77b4")};
+    p["series"] = nlohmann::json::array({series("cost", cost, 12, "#1f77b4")});  // one element: an array, not the element
     p["log_y"] = std::all_of(cost.begin(), cost.end(), [](double c) { return c > 0; });
     plots.push_back(std::move(p));
     nlohmann::json q = plot("convergence", "Gradient norm, constraint violation and trust region", "iteration",
