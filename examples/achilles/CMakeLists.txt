@@ -24,4 +24,8 @@ if(CIMPC_BUILD_TESTS)
   # bad input: named errors, exit 1, the output folder untouched (tests/cli)
   add_test(NAME achilles_walk_bad_inputs
            COMMAND bash "${PROJECT_SOURCE_DIR}/tests/cli/achilles_walk_bad_inputs.sh" $<TARGET_FILE:achilles_walk>)
+  # scaled copies of Achilles and the second example biped walk with their own descriptions
+  add_test(NAME other_bipeds
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/cli/other_bipeds.sh" $<TARGET_FILE:achilles_walk>)
+  set_tests_properties(other_bipeds PROPERTIES TIMEOUT 600)
 endif()

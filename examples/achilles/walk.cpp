@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   std::optional<std::string> simulator_name;
   unsigned seed = 0;
   bool quiet = false;
-  app.add_option("--scenario", scenario_name, "stand|walk|backward|turn|push|terrain|wall|heights")
+  app.add_option("--scenario", scenario_name, "stand|walk|backward|stroll|turn|push|terrain|wall|heights")
       ->capture_default_str();
   app.add_option("--controller", controller_name, "proposed (HLIP + CI-MPC), mpc (CI-MPC only) or hlip (HLIP only)")
       ->capture_default_str();

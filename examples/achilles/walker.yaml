@@ -4,6 +4,12 @@
 # restores the paper's values. `--config FILE` reads a file like this one; absent keys keep
 # these values, unknown keys are errors. Schema: docs/walker.md.
 
+# The robot these settings are written for: another robot gets them scaled by dynamic
+# similarity from its own leg length and mass (docs/walker.md#robots-of-other-sizes); 0: as written.
+reference_robot:
+  leg_length: 0.55          # [m] thigh + shank (Achilles)
+  mass: 22.23614            # [kg] total
+
 simulator:                  # the physics engine (its own contact model, not the MPC's)
   engine: builtin           # builtin or mujoco (--simulator overrides; docs/simulator.md)
   time_step: 0.001          # [s] 1 kHz control (and the built-in's physics step)

@@ -15,6 +15,7 @@
 #include "cimpc/control/mpc_controller.hpp"
 #include "cimpc/control/run_metrics.hpp"
 #include "cimpc/control/scenario.hpp"
+#include "cimpc/control/similarity.hpp"
 #include "cimpc/control/state_estimate.hpp"
 #include "cimpc/control/walker_parameters.hpp"
 #include "cimpc/control/walking_controller.hpp"
@@ -57,16 +58,20 @@ inline LogRow log_row(const sim::SimulatorInterface& simulator, const hlip::Hlip
 }  // namespace internal
 
 /// Runs a scenario in closed loop on a biped: controller -> implicit joint PD in the simulator,
-/// starting from the biped's standing configuration.
+/// starting from the biped's standing configuration. The settings (and the scenario's commanded
+/// COM heights) are scaled from settings.reference_robot to the biped by dynamic similarity
+/// (control/similarity.hpp); the commanded speeds are the scenario's.
 /// A fall is the torso going below fall_height or the simulator's numerical failure
 /// (SimulationError), with its cause. The controller's own failures (a failed or non-finite
 /// solve, an unusable state estimate) are counted in the summary and survived with the last
 /// good plan; any other exception is a bug and propagates.
 inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
-                                 ControllerKind controller, const WalkerParameters& params,
+                                 ControllerKind controller, const WalkerParameters& settings,
                                  const std::function<void(double)>& progress = nullptr) {
   scenario.validate();
   const Model& model = biped.model;
+  const SizeRatio size = size_ratio(settings.reference_robot, biped);
+  const WalkerParameters params = scaled_settings(settings, size);
   const Eigen::VectorXd kp = params.kp.resolve(model, biped.description, "pd.kp");
   const Eigen::VectorXd kd = params.kd.resolve(model, biped.description, "pd.kd");
   const std::unique_ptr<sim::SimulatorInterface> engine =
@@ -110,7 +115,8 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   double measured_at = 0.0;
   for (int i = 0; i < steps; ++i) {
     const double t = simulator.time();
-    const hlip::HlipCommand command = scenario.command_at(t);
+    hlip::HlipCommand command = scenario.command_at(t);
+    command.z0 *= size.length;
     heading += command.wz * dt;
     // the controller's estimate, with the scenario's injected faults: frozen (stale) or NaN
     if (!(t >= faults.stale_state_start && t < faults.stale_state_end)) {

@@ -38,7 +38,8 @@ struct JointValues {
 
   /// @param what the setting's name, for messages ("mpc.Qq")
   /// @throws ConfigError when by_index has the wrong size, an arm list is longer than one
-  ///         value and not the arm's length, or a joint name is unknown
+  ///         value and not the arm's length (a robot without arms ignores it), or a joint name
+  ///         is unknown
   Eigen::VectorXd resolve(const Model& model, const BipedDescription& description, const std::string& what) const {
     const auto fail = [&](const std::string& m) { throw ConfigError(what + ": " + m); };
     if (by_index.size() > 0) {
@@ -52,7 +53,7 @@ struct JointValues {
     out.segment<3>(3) = base_position;
     for (const BipedSideDescription& side : description.sides) {
       for (std::size_t j = 0; j < side.leg_v.size(); ++j) out[side.leg_v[j]] = legs[j];
-      if (arms.size() > 1 && arms.size() != side.arm_v.size())
+      if (!side.arm_v.empty() && arms.size() > 1 && arms.size() != side.arm_v.size())
         fail(std::to_string(arms.size()) + " arm values, the arms have " + std::to_string(side.arm_v.size()) +
              " joints (give one value for all, or one per joint)");
       for (std::size_t j = 0; j < side.arm_v.size(); ++j)

@@ -228,6 +228,7 @@ inline CommandKeyframe keyframe(double t, double vx, double vy = 0.0, double wz 
 ///   stand    zero command for `duration`
 ///   walk     stand 1 s, ramp vx to 0.5 m/s over 3 s, hold 6 s, ramp down over 4 s, stand
 ///   backward the same profile at -0.3 m/s
+///   stroll   stand 2 s, ramp vx to 0.3 m/s over 2 s, hold 6 s, ramp down over 2 s, stand 2 s
 ///   turn     0.3 m/s while turning at 20 deg/s for 10 s
 ///   push     walking at 0.5 m/s, (50, -50, 0) N on the base for 0.2 s at 7 s + U(-0.35, 0.35) s
 ///   heights  walking at 0.3 m/s with z0 = 0.62 m, then z0 = 0.50 m
@@ -256,6 +257,12 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
     s.duration = 16.0;
     s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(4.0, -0.3), keyframe(10.0, -0.3),
                   keyframe(14.0, 0.0)};
+    s.hold_start = 4.0;
+    s.hold_end = 10.0;
+  } else if (name == "stroll") {
+    s.duration = 14.0;
+    s.commands = {keyframe(0.0, 0.0), keyframe(2.0, 0.0), keyframe(4.0, 0.3), keyframe(10.0, 0.3),
+                  keyframe(12.0, 0.0)};
     s.hold_start = 4.0;
     s.hold_end = 10.0;
   } else if (name == "turn") {
@@ -300,7 +307,7 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
     s.controller_environment.boxes.push_back(wall);
   } else {
     throw ConfigError("unknown scenario '" + name +
-                      "' (expected stand, walk, backward, turn, push, heights, terrain or wall)");
+                      "' (expected stand, walk, backward, stroll, turn, push, heights, terrain or wall)");
   }
   return s;
 }

@@ -87,9 +87,22 @@ struct MpcParameters {
   }
 };
 
-/// Settings of the closed loop on a biped (docs/walker.md#settings). The robot itself (its
+/// The robot a settings file is written for (docs/walker.md#robots-of-other-sizes); a robot of
+/// another size gets the settings scaled by dynamic similarity (control/similarity.hpp). Zero
+/// leg length: the settings are used as written.
+struct ReferenceRobot {
+  double leg_length = 0.0;  ///< [m] thigh + shank
+  double mass = 0.0;        ///< [kg] total
+
+  bool is_set() const { return leg_length > 0.0; }
+};
+
+/// Settings of the closed loop on a biped (docs/walker.md#settings-files). The robot itself (its
 /// standing configuration, leg geometry, layout) comes from its description (control::Biped).
 struct WalkerParameters {
+  /// the robot these settings are written for: the one cimpc's defaults were tuned on, 0.55 m
+  /// legs and 22.236 kg (the example biped)
+  ReferenceRobot reference_robot{0.55, 22.23614};
   sim::SimulatorParameters simulator;
   /// joint PD gains by role (docs/walker.md#controllers)
   JointValues kp, kd;

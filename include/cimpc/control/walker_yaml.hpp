@@ -233,7 +233,14 @@ namespace cimpc::control {
 inline control::WalkerParameters read_walker_parameters(
     const io::YamlNode& root, control::WalkerParameters p = control::WalkerParameters::defaults()) {
   using namespace cimpc::internal::walker_yaml;
-  const YamlMap top = root.as_map({"simulator", "pd", "mpc", "hlip", "walker"});
+  const YamlMap top = root.as_map({"reference_robot", "simulator", "pd", "mpc", "hlip", "walker"});
+  if (auto n = top.find("reference_robot")) {
+    const YamlMap r = n->as_map({"leg_length", "mass"});
+    p.reference_robot.leg_length = ranged(r, "leg_length", p.reference_robot.leg_length, {0, 100});
+    p.reference_robot.mass = ranged(r, "mass", p.reference_robot.mass, {0, 1e6});
+    if (p.reference_robot.is_set() && !(p.reference_robot.mass > 0))
+      r.fail("mass", "must be > 0 with a leg_length (0 for both: the settings are absolute)");
+  }
   if (auto n = top.find("simulator")) {
     read_simulator(n->as_map({"time_step", "contact_stiffness", "contact_damping",
                               "friction_coefficient", "max_penetration", "contact_iterations",
