@@ -114,7 +114,14 @@ class Reporter {
   std::string source_;
 };
 
-inline std::string quote_name(const std::string& s) { return "'" + excerpt(s) + "'"; }
+// appended, not "'" + excerpt(s) + "'": GCC 12 warns (-Wrestrict, a false positive, GCC PR 105651)
+// on the insert at the front that operator+(const char*, string&&) inlines to
+inline std::string quote_name(const std::string& s) {
+  std::string out = "'";
+  out += excerpt(s);
+  out += '\'';
+  return out;
+}
 
 /// Parse exactly `count` finite numbers separated by whitespace; false on any defect.
 inline bool parse_numbers(const char* text, double* out, int count) {
