@@ -32,16 +32,17 @@ simulator:                  # the physics engine (its own contact model, not the
     joint_limits: false     # as the built-in engine and the controller
 
 # Per-joint settings are written by role (docs/walker.md#per-joint-settings): legs by joint
-# (hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, the same on both sides), arms as one value or
+# (hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, and ankle_roll for six-joint legs; the same on
+# both sides), arms as one value or
 # one per arm joint of the robot's description, `joints: {name: value}` by name over these; a
 # list with one value per velocity coordinate is accepted too. The robot itself (its standing
 # configuration, legs and arms) is in its description, achilles.yaml.
 pd:                         # joint PD at the simulator rate, on the MPC plan (§11.1)
   kp:
-    legs: {hip_yaw: 800, hip_roll: 800, hip_pitch: 800, knee: 900, ankle_pitch: 150}
+    legs: {hip_yaw: 800, hip_roll: 800, hip_pitch: 800, knee: 900, ankle_pitch: 150, ankle_roll: 150}
     arms: 100               # shoulder pitch, roll, yaw, elbow
   kd:
-    legs: {hip_yaw: 10, hip_roll: 10, hip_pitch: 10, knee: 10, ankle_pitch: 1}
+    legs: {hip_yaw: 10, hip_roll: 10, hip_pitch: 10, knee: 10, ankle_pitch: 1, ankle_roll: 1}
     arms: 5
 
 mpc:                        # the CI-MPC (IDTO), Table III of the paper
@@ -56,17 +57,17 @@ mpc:                        # the CI-MPC (IDTO), Table III of the paper
   Qq:
     base_rotation: 2.5
     base_position: 1.0
-    legs: {hip_yaw: 0.2, hip_roll: 0.4, hip_pitch: 0.4, knee: 0.3, ankle_pitch: 0.3}
+    legs: {hip_yaw: 0.2, hip_roll: 0.4, hip_pitch: 0.4, knee: 0.3, ankle_pitch: 0.3, ankle_roll: 0.3}
     arms: [0.1, 0.1, 0.01, 0.01]
   Qv:
     base_rotation: 1.0
     base_position: [0.1, 0.1, 0.1]  # x, y, z
-    legs: {hip_yaw: 0.03, hip_roll: 0.03, hip_pitch: 0.03, knee: 0.03, ankle_pitch: 0.05}
+    legs: {hip_yaw: 0.03, hip_roll: 0.03, hip_pitch: 0.03, knee: 0.03, ankle_pitch: 0.05, ankle_roll: 0.05}
     arms: [0.01, 0.01, 0.001, 0.003]
   R:
     base_rotation: 100
     base_position: 100
-    legs: {hip_yaw: 0.001, hip_roll: 0.001, hip_pitch: 0.001, knee: 0.001, ankle_pitch: 0.003}
+    legs: {hip_yaw: 0.001, hip_roll: 0.001, hip_pitch: 0.001, knee: 0.001, ankle_pitch: 0.003, ankle_roll: 0.003}
     arms: 0.005
   Qf_q_scaling: 10.0        # terminal weights = scaling x running weights
   Qf_v_scaling: 10.0

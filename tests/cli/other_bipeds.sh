@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Robots other than Achilles walk through the same program with only their URDF and description
 # (docs/walker.md#robots-of-other-sizes): uniformly scaled copies x0.8 and x1.3 walk the default
-# scenario, the second example biped (examples/strider) strolls, each on target: no fall and a
-# mean |v_x error| in the hold window of at most 0.1 m/s; the HLIP-only controller drives Strider
-# too.
+# scenario, the second example biped (examples/strider) strolls, and so does its six-joint-leg
+# variant through the numeric leg IK, each on target: no fall and a mean |v_x error| in the hold
+# window of at most 0.1 m/s; the HLIP-only controller drives Strider too.
 #
 #   bash tests/cli/other_bipeds.sh PATH/TO/achilles_walk
 set -uo pipefail
@@ -43,5 +43,7 @@ echo "strider, stroll/proposed:"
 check "$root/examples/strider/strider.yaml" stroll proposed 0.1
 echo "strider, stroll/hlip:"
 check "$root/examples/strider/strider.yaml" stroll hlip 0.2
+echo "strider with ankle roll (six-joint legs, numeric leg IK), stroll/proposed:"
+check "$root/examples/strider/strider_roll.yaml" stroll proposed 0.1
 [[ $failures == 0 ]] || { echo "other bipeds: $failures failures"; exit 1; }
 echo "other bipeds: every run on target"

@@ -122,7 +122,7 @@ TEST_CASE("reference_generator: HLIP legs put the feet on the task-space targets
     const KnotTargets& t = ref.targets[k];
     const VecX& q = ref.hlip.q[k];
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
-      const LegAngles angles = leg_angles<double>(q, kLayout, side);
+      const LegAngles angles = closed_form_leg_angles<double>(q, kLayout, side);
       const LegPose leg = leg_forward_kinematics(angles, kLegGeometry);
       // IK torso pose (upright, yaw psi) composed with the closed-form leg FK
       const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kLegGeometry.hip_center_T(side) + leg.d_T);
@@ -225,7 +225,7 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
     CHECK(ref.hlip.v[k](4) == Approx(0.3 * std::sin(yaw)).margin(1e-12));
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       // the leg angles put each foot on its target with its planned heading (hip yaw != 0)
-      const LegPose leg = leg_forward_kinematics(leg_angles<double>(ref.hlip.q[k], kLayout, side), kLegGeometry);
+      const LegPose leg = leg_forward_kinematics(closed_form_leg_angles<double>(ref.hlip.q[k], kLayout, side), kLegGeometry);
       const Vec3 p_foot = t.p_torso_W + internal::rot_z(t.yaw) * (kLegGeometry.hip_center_T(side) + leg.d_T);
       const Vec3& target = side == Foot::kLeft ? t.p_left_foot_W : t.p_right_foot_W;
       CHECK((p_foot - target).norm() < 1e-9);

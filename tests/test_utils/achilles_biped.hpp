@@ -30,10 +30,8 @@ inline hlip::BodyLayout layout() {
   hlip::BodyLayout l;
   l.nq = kNq;
   l.nv = kNv;
-  for (int j = 0; j < 5; ++j) {
-    l.leg_q[0][static_cast<std::size_t>(j)] = kLeftLegQ + j;
-    l.leg_q[1][static_cast<std::size_t>(j)] = kRightLegQ + j;
-  }
+  l.leg_q[0] = {7, 8, 9, 10, 11};
+  l.leg_q[1] = {16, 17, 18, 19, 20};
   l.arm_q[0] = {12, 13, 14, 15};
   l.arm_q[1] = {21, 22, 23, 24};
   return l;

@@ -60,19 +60,21 @@ inline hlip::BodyLayout body_layout(const Model& model, const BipedDescription& 
                         "' is not a one-coordinate joint; the walking stack needs every joint but the base to be one");
   for (int side = 0; side < 2; ++side) {
     const BipedSideDescription& d = description.sides[static_cast<std::size_t>(side)];
-    for (int j = 0; j < hlip::BodyLayout::kLegSize; ++j)
-      layout.leg_q[static_cast<std::size_t>(side)][static_cast<std::size_t>(j)] = d.leg_q[static_cast<std::size_t>(j)];
+    layout.leg_q[static_cast<std::size_t>(side)] = d.leg_q;
     layout.arm_q[static_cast<std::size_t>(side)] = d.arm_q;
   }
   layout.validate();
   return layout;
 }
 
-/// The leg geometry of the closed-form IK, measured at the model's zero configuration: the hip
+/// The leg geometry, measured at the model's zero configuration. For the closed-form IK: the hip
 /// centre where the hip's yaw (z), roll (x) and pitch (y) axes meet, the thigh and shank as the
-/// distances down to the knee and ankle axes, the foot frame at the ankle, the ankle height as
-/// the foot frame's height above the lowest point of that foot's heel and toe spheres, the
-/// joint limits from the model (URDF <limit>), the COM point from description.com_frame (or the
+/// distances down to the knee and ankle axes, the foot frame on the ankle axis, the joint limits
+/// from the model (URDF <limit>). For a numeric-IK leg (six joints, any offsets): thigh and shank
+/// as the distances hip pitch to knee to ankle pitch, the hip centre at the hip pitch joint
+/// (they set the robot's size, control/similarity.hpp). For both: the foot frame aligned with
+/// the torso at zero angles, the ankle height as the foot frame's height above the lowest point
+/// of that foot's heel and toe spheres, the COM point from description.com_frame (or the
 /// standing configuration's COM in the base frame). Lengths are rounded to 1 nm.
 /// @throws ConfigError naming what does not fit the topology (an axis, an offset, asymmetric legs)
 inline hlip::LegGeometry measure_leg_geometry(const Model& model, const BipedDescription& description) {
@@ -95,8 +97,9 @@ inline hlip::LegGeometry measure_leg_geometry(const Model& model, const BipedDes
   for (const Side side : {Side::kLeft, Side::kRight}) {
     const BipedSideDescription& d = description.side(side);
     const std::string leg = std::string(side_name(side)) + " leg: ";
-    Eigen::Vector3d p[5], axis[5];
-    for (int j = 0; j < 5; ++j) {
+    const bool closed_form = description.leg_ik == LegIk::kClosedForm;
+    Eigen::Vector3d p[kMaxBipedLegJoints], axis[kMaxBipedLegJoints];
+    for (int j = 0; j < static_cast<int>(d.leg_joints.size()); ++j) {
       const int b = model.find_joint(d.leg_joints[static_cast<std::size_t>(j)]);
       p[j] = in_torso(data.X_WB[b].p);
       axis[j] = R_WT.transpose() * data.X_WB[b].R * model.axis[b].normalized();
@@ -104,25 +107,37 @@ inline hlip::LegGeometry measure_leg_geometry(const Model& model, const BipedDes
     const Eigen::Vector3d expected_axis[5] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
                                               Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY()};
     const char* joint_role[5] = {"hip yaw", "hip roll", "hip pitch", "knee", "ankle pitch"};
-    for (int j = 0; j < 5; ++j)
+    for (int j = 0; j < 5 && closed_form; ++j)
       if ((axis[j] - expected_axis[j]).norm() > kTol)
         fail(leg + joint_role[j] + " joint '" + d.leg_joints[static_cast<std::size_t>(j)] + "' turns about (" +
              std::to_string(axis[j].x()) + ", " + std::to_string(axis[j].y()) + ", " + std::to_string(axis[j].z()) +
              ") in the torso frame");
-    // yaw axis (along z) fixes x, y of the centre; roll axis (along x) its z
-    const Eigen::Vector3d center(p[0].x(), p[0].y(), p[1].z());
-    if (std::abs(p[1].y() - center.y()) > kTol) fail(leg + "the hip roll axis misses the hip yaw axis");
-    if (std::abs(p[2].x() - center.x()) > kTol || std::abs(p[2].z() - center.z()) > kTol)
-      fail(leg + "the hip pitch axis misses the hip centre");
-    if (std::abs(p[3].x() - center.x()) > kTol || std::abs(p[4].x() - center.x()) > kTol ||
-        std::abs(p[4].y() - center.y()) > kTol)
-      fail(leg + "knee and ankle are not straight below the hip centre");
-    const double thigh = internal::round_to_nanometre(center.z() - p[3].z());
-    const double shank = internal::round_to_nanometre(p[3].z() - p[4].z());
-    if (!(thigh > kTol && shank > kTol)) fail(leg + "the knee must be below the hip and the ankle below the knee");
     const auto& foot = data.X_WF[static_cast<std::size_t>(d.foot_frame_id)];
-    if ((in_torso(foot.p) - p[4]).norm() > kTol || (R_WT.transpose() * foot.R - Eigen::Matrix3d::Identity()).norm() > kTol)
-      fail(leg + "foot frame '" + d.foot_frame + "' must sit on the ankle axis, aligned with the torso at zero angles");
+    Eigen::Vector3d center;
+    double thigh = 0, shank = 0;
+    if (closed_form) {
+      // yaw axis (along z) fixes x, y of the centre; roll axis (along x) its z
+      center = Eigen::Vector3d(p[0].x(), p[0].y(), p[1].z());
+      if (std::abs(p[1].y() - center.y()) > kTol) fail(leg + "the hip roll axis misses the hip yaw axis");
+      if (std::abs(p[2].x() - center.x()) > kTol || std::abs(p[2].z() - center.z()) > kTol)
+        fail(leg + "the hip pitch axis misses the hip centre");
+      if (std::abs(p[3].x() - center.x()) > kTol || std::abs(p[4].x() - center.x()) > kTol ||
+          std::abs(p[4].y() - center.y()) > kTol)
+        fail(leg + "knee and ankle are not straight below the hip centre");
+      thigh = internal::round_to_nanometre(center.z() - p[3].z());
+      shank = internal::round_to_nanometre(p[3].z() - p[4].z());
+      if (!(thigh > kTol && shank > kTol)) fail(leg + "the knee must be below the hip and the ankle below the knee");
+      if ((in_torso(foot.p) - p[4]).norm() > kTol || (R_WT.transpose() * foot.R - Eigen::Matrix3d::Identity()).norm() > kTol)
+        fail(leg + "foot frame '" + d.foot_frame + "' must sit on the ankle axis, aligned with the torso at zero angles");
+    } else {
+      center = p[2];
+      thigh = internal::round_to_nanometre((p[3] - p[2]).norm());
+      shank = internal::round_to_nanometre((p[4] - p[3]).norm());
+      if (!(thigh > kTol && shank > kTol))
+        throw ConfigError(where + leg + "the hip pitch, knee and ankle pitch joints must be apart");
+      if ((R_WT.transpose() * foot.R - Eigen::Matrix3d::Identity()).norm() > kTol)
+        throw ConfigError(where + leg + "foot frame '" + d.foot_frame + "' must be aligned with the torso at zero angles");
+    }
     // the foot's lowest point: its heel and toe spheres; every heel behind every toe
     double lowest = std::numeric_limits<double>::infinity();
     double front_heel = -std::numeric_limits<double>::infinity(), back_toe = std::numeric_limits<double>::infinity();
@@ -147,7 +162,7 @@ inline hlip::LegGeometry measure_leg_geometry(const Model& model, const BipedDes
     out.thigh_length = thigh;
     out.shank_length = shank;
     out.hip_center_left_T = internal::round_to_nanometre(center);
-    out.ankle_height = internal::round_to_nanometre(p[4].z() - lowest);
+    out.ankle_height = internal::round_to_nanometre((closed_form ? p[4].z() : in_torso(foot.p).z()) - lowest);
     for (int j = 0; j < 5; ++j) {
       const int i = d.leg_q[static_cast<std::size_t>(j)];
       out.lower_limits(j) = model.lower_position_limit[i];

@@ -18,9 +18,9 @@
 
 namespace cimpc::control {
 
-/// The leg roles, in the order of BipedDescription's leg joints.
-inline constexpr std::array<const char*, kBipedLegJoints> kLegRoles = {"hip_yaw", "hip_roll", "hip_pitch", "knee",
-                                                                       "ankle_pitch"};
+/// The leg roles, in the order of BipedDescription's leg joints (ankle_roll: six-joint legs).
+inline constexpr std::array<const char*, kMaxBipedLegJoints> kLegRoles = {"hip_yaw", "hip_roll",    "hip_pitch",
+                                                                          "knee",    "ankle_pitch", "ankle_roll"};
 
 /// One value per velocity coordinate, by role. resolve() expands it for a robot: the base's six
 /// coordinates, each leg joint by its role (the same on both sides), each arm joint by its
@@ -30,7 +30,7 @@ inline constexpr std::array<const char*, kBipedLegJoints> kLegRoles = {"hip_yaw"
 struct JointValues {
   Eigen::Vector3d base_rotation = Eigen::Vector3d::Zero();  ///< v 0-2 (angular)
   Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  ///< v 3-5 (linear)
-  std::array<double, kBipedLegJoints> legs{};               ///< by kLegRoles
+  std::array<double, kMaxBipedLegJoints> legs{};            ///< by kLegRoles
   std::vector<double> arms;  ///< by position in each arm; one entry: every arm joint; empty: 0
   double others = 0.0;       ///< joints that are neither leg nor arm
   std::vector<std::pair<std::string, double>> joints;  ///< by joint name, applied last

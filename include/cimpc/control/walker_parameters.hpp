@@ -62,9 +62,11 @@ struct MpcParameters {
     m.Qv.base_position.setConstant(0.1);
     m.R.base_rotation.setConstant(100.0);
     m.R.base_position.setConstant(100.0);
-    m.Qq.legs = {0.4, 0.4, 0.4, 0.3, 0.8};
-    m.Qv.legs = {0.03, 0.03, 0.03, 0.03, 0.08};
-    m.R.legs = {0.001, 0.001, 0.001, 0.001, 0.0005};
+    // hip yaw, roll, pitch, knee, ankle pitch; ankle roll (not in the paper's robot: cimpc's,
+    // as its ankle pitch) for six-joint legs
+    m.Qq.legs = {0.4, 0.4, 0.4, 0.3, 0.8, 0.3};
+    m.Qv.legs = {0.03, 0.03, 0.03, 0.03, 0.08, 0.05};
+    m.R.legs = {0.001, 0.001, 0.001, 0.001, 0.0005, 0.003};
     // shoulder pitch, roll, yaw, elbow
     m.Qq.arms = {0.1, 0.1, 0.01, 0.01};
     m.Qv.arms = {0.01, 0.01, 0.001, 0.003};
@@ -122,8 +124,8 @@ struct WalkerParameters {
 
   static WalkerParameters paper_defaults() {
     WalkerParameters p;
-    p.kp.legs = {800, 800, 800, 900, 150};
-    p.kd.legs = {10, 10, 10, 10, 1};
+    p.kp.legs = {800, 800, 800, 900, 150, 150};  // the last: ankle roll, for six-joint legs
+    p.kd.legs = {10, 10, 10, 10, 1, 1};
     p.kp.arms = {100};
     p.kd.arms = {5};
     // the HLIP-only baseline re-plans every simulator step over 3 knots 5 ms apart (§12)

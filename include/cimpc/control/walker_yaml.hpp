@@ -56,7 +56,7 @@ inline int ranged_int(const YamlMap& m, const char* key, int value, int lo, int 
   return value;
 }
 // A per-joint setting (control::JointValues, docs/walker.md#per-joint-settings), overlaid on `out`:
-//   {base_rotation: x | [3], base_position: x | [3], legs: [5] | {hip_yaw: x, ...},
+//   {base_rotation: x | [3], base_position: x | [3], legs: [5 or 6] | {hip_yaw: x, ...},
 //    arms: x | [one per arm joint], others: x, joints: {name: x, ...}}
 // or the positional form, a list with one value per velocity coordinate (its size is checked
 // against the robot's nv when the run starts). Every value must be in `range`.
@@ -92,10 +92,14 @@ inline void read_joint_values(const YamlNode& node, control::JointValues& out, R
   three("base_position", out.base_position);
   if (auto n = m.find("legs")) {
     if (n->is_sequence()) {
-      const Eigen::VectorXd legs = n->as_vector(control::kLegRoles.size());
-      for (std::size_t j = 0; j < control::kLegRoles.size(); ++j) out.legs[j] = check(*n, legs[static_cast<Eigen::Index>(j)]);
+      // five values (hip yaw ... ankle pitch) or six (ankle roll too)
+      const Eigen::VectorXd legs = n->as_vector();
+      if (legs.size() != kBipedLegJoints && legs.size() != kMaxBipedLegJoints)
+        n->fail("has " + std::to_string(legs.size()) + " entries, expected 5 (hip yaw, hip roll, hip pitch, knee, "
+                "ankle pitch) or 6 (and ankle roll)");
+      for (Eigen::Index j = 0; j < legs.size(); ++j) out.legs[static_cast<std::size_t>(j)] = check(*n, legs[j]);
     } else {
-      const YamlMap legs = n->as_map({"hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch"});
+      const YamlMap legs = n->as_map({"hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"});
       for (std::size_t j = 0; j < control::kLegRoles.size(); ++j)
         if (auto v = legs.find(control::kLegRoles[j])) out.legs[j] = check(*v, v->as<double>());
     }

@@ -10,6 +10,7 @@
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/algorithm/kinematics.hpp"
 #include "cimpc/control/biped.hpp"
+#include "cimpc/control/numeric_leg_ik.hpp"
 #include "cimpc/control/walker_parameters.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/multibody/data.hpp"
@@ -44,6 +45,7 @@ class HlipReferencePlanner {
     const double max_reach_fraction = reference.geometry.max_reach_fraction;
     reference_params_.geometry = biped.legs;
     reference_params_.geometry.max_reach_fraction = max_reach_fraction;
+    if (biped.description.leg_ik == LegIk::kNumeric) reference_params_.leg_ik = NumericLegIk(biped);
   }
 
   /// The reference at time t from the measured q, v. The yaw-rate command is steered toward

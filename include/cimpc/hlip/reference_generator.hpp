@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -39,15 +40,17 @@ struct BodyLayout {
   static constexpr int kBaseLinearV = 3;
   static constexpr int kBaseQ = 7;  ///< base coordinates in q
   static constexpr int kBaseV = 6;  ///< base coordinates in v
-  static constexpr int kLegSize = 5;
+  static constexpr int kLegSize = 5;  ///< the closed-form IK's leg: hip yaw, roll, pitch, knee, ankle pitch
 
   int nq = 0, nv = 0;
-  /// q indices of each leg's hip yaw, hip roll, hip pitch, knee, ankle pitch, [left, right]
-  std::array<std::array<int, kLegSize>, 2> leg_q{};
+  /// q indices of each leg's joints from the hip down, [left, right]: hip yaw, hip roll, hip
+  /// pitch, knee, ankle pitch for the closed-form IK, any chain for a LegIkSolver
+  std::array<std::vector<int>, 2> leg_q;
   std::array<std::vector<int>, 2> arm_q;  ///< q indices of each arm's joints (may be empty)
 
   int num_joints() const { return nq - kBaseQ; }
-  const std::array<int, kLegSize>& leg(Foot side) const { return leg_q[side == Foot::kLeft ? 0 : 1]; }
+  int leg_size() const { return static_cast<int>(leg_q[0].size()); }
+  const std::vector<int>& leg(Foot side) const { return leg_q[side == Foot::kLeft ? 0 : 1]; }
   const std::vector<int>& arm(Foot side) const { return arm_q[side == Foot::kLeft ? 0 : 1]; }
 
   /// @throws ConfigError when the sizes are not a floating base plus one-coordinate joints, or
@@ -56,6 +59,8 @@ struct BodyLayout {
     if (nq < kBaseQ + 2 * kLegSize || nv != nq - 1)
       throw ConfigError("hlip: body layout needs a floating base and one coordinate per joint (nv = nq - 1), got nq = " +
                         std::to_string(nq) + ", nv = " + std::to_string(nv));
+    if (leg_q[0].empty() || leg_q[0].size() != leg_q[1].size())
+      throw ConfigError("hlip: body layout: the legs must have the same, nonzero number of joints");
     std::vector<int> used(static_cast<std::size_t>(nq), 0);
     const auto take = [&](int i) {
       if (i < kBaseQ || i >= nq) throw ConfigError("hlip: body layout: q index " + std::to_string(i) + " is not a joint");
@@ -68,20 +73,30 @@ struct BodyLayout {
   }
 };
 
-/// The five leg angles of one side, gathered from q.
+/// One side's leg angles, gathered from q (hip down).
 template <typename Scalar, typename Derived>
-LegAnglesTpl<Scalar> leg_angles(const Eigen::MatrixBase<Derived>& q, const BodyLayout& layout, Foot side) {
-  LegAnglesTpl<Scalar> angles;
+VectorX<Scalar> leg_angles(const Eigen::MatrixBase<Derived>& q, const BodyLayout& layout, Foot side) {
   const auto& idx = layout.leg(side);
-  for (int j = 0; j < BodyLayout::kLegSize; ++j) angles(j) = q(idx[static_cast<std::size_t>(j)]);
+  VectorX<Scalar> angles(static_cast<Eigen::Index>(idx.size()));
+  for (std::size_t j = 0; j < idx.size(); ++j) angles(static_cast<Eigen::Index>(j)) = q(idx[j]);
   return angles;
 }
 
-/// Writes one side's five leg angles into q.
-template <typename Scalar>
-void set_leg_angles(VectorX<Scalar>& q, const BodyLayout& layout, Foot side, const LegAnglesTpl<Scalar>& angles) {
+/// The five angles of a closed-form leg (hip yaw, roll, pitch, knee, ankle pitch) from q.
+/// @throws ConfigError when the layout's legs are not of that topology's size
+template <typename Scalar, typename Derived>
+LegAnglesTpl<Scalar> closed_form_leg_angles(const Eigen::MatrixBase<Derived>& q, const BodyLayout& layout, Foot side) {
+  if (layout.leg_size() != BodyLayout::kLegSize)
+    throw ConfigError("hlip: the closed-form leg kinematics need 5 leg joints, the layout has " +
+                      std::to_string(layout.leg_size()));
+  return LegAnglesTpl<Scalar>(leg_angles<Scalar>(q, layout, side));
+}
+
+/// Writes one side's leg angles into q.
+template <typename Scalar, typename Derived>
+void set_leg_angles(VectorX<Scalar>& q, const BodyLayout& layout, Foot side, const Eigen::MatrixBase<Derived>& angles) {
   const auto& idx = layout.leg(side);
-  for (int j = 0; j < BodyLayout::kLegSize; ++j) q(idx[static_cast<std::size_t>(j)]) = angles(j);
+  for (std::size_t j = 0; j < idx.size(); ++j) q(idx[j]) = angles(static_cast<Eigen::Index>(j));
 }
 
 /// Sets both arms' joints of q to zero.
@@ -91,9 +106,9 @@ void zero_arms(VectorX<Scalar>& q, const BodyLayout& layout) {
     for (const int i : arm) q(i) = Scalar(0);
 }
 
-/// (left, right) leg angles.
+/// (left, right) leg angles, hip down.
 template <typename Scalar>
-using LegAnglesPairTpl = std::pair<LegAnglesTpl<Scalar>, LegAnglesTpl<Scalar>>;
+using LegAnglesPairTpl = std::pair<VectorX<Scalar>, VectorX<Scalar>>;
 using LegAnglesPair = LegAnglesPairTpl<double>;
 
 /// Foot-frame poses (ankle axis) of both legs in W from q, by the closed-form leg kinematics:
@@ -116,7 +131,7 @@ std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> foot_poses_from_configuratio
   const Vector3<Scalar> p_WB = q.template segment<3>(BodyLayout::kBasePositionQ);
   std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> feet;
   for (Foot side : {Foot::kLeft, Foot::kRight}) {
-    const LegAnglesTpl<Scalar> angles = leg_angles<Scalar>(q, layout, side);
+    const LegAnglesTpl<Scalar> angles = closed_form_leg_angles<Scalar>(q, layout, side);
     const LegPoseTpl<Scalar> leg = leg_forward_kinematics(angles, geometry);
     FootPoseTpl<Scalar>& foot = side == Foot::kLeft ? feet.first : feet.second;
     foot.p_W = p_WB + R_WB * (geometry.hip_center_T(side) + leg.d_T);
@@ -173,6 +188,28 @@ KnotTargetsTpl<Scalar> knot_targets(const KnotPlanTpl<Scalar>& knot,
   return out;
 }
 
+/// Where a knot wants a foot, in the torso frame: the foot frame at
+/// p_T = R_z(psi)^T (p_foot - p_com) + c_T, flat, heading relative_yaw = psi_foot - psi.
+template <typename Scalar>
+struct FootTargetTpl {
+  Vector3<Scalar> p_T = Vector3<Scalar>::Zero();  ///< [m] foot frame origin
+  Scalar relative_yaw = Scalar(0);                ///< [rad] foot heading relative to the torso
+};
+using FootTarget = FootTargetTpl<double>;
+
+template <typename Scalar>
+FootTargetTpl<Scalar> knot_foot_target(const KnotTargetsTpl<Scalar>& targets, Foot side,
+                                       const LegGeometryTpl<Scalar>& geometry) {
+  const Vector3<Scalar>& p_foot = side == Foot::kLeft ? targets.p_left_foot_W
+                                                      : targets.p_right_foot_W;
+  const Vector3<Scalar> p_foot_com = internal::rot_z(targets.yaw).transpose() *
+                                     (p_foot - targets.p_com_W);
+  FootTargetTpl<Scalar> out;
+  out.p_T = p_foot_com + geometry.static_com_T;
+  out.relative_yaw = (side == Foot::kLeft ? targets.left_foot_yaw : targets.right_foot_yaw) - targets.yaw;
+  return out;
+}
+
 /// Leg IK of one knot for a flat foot: d = R_z(psi)^T (p_foot - p_com) + c_T - H_s (§6.1-§6.2),
 /// foot axis x_hat = R_z(psi_foot - psi) e_x in the torso frame (e_x, zero hip yaw, as coded
 /// when the foot heads with the torso).
@@ -180,18 +217,22 @@ template <typename Scalar>
 LegIkResultTpl<Scalar> knot_leg_ik(const KnotTargetsTpl<Scalar>& targets, Foot side,
                                    const LegGeometryTpl<Scalar>& geometry,
                                    IkFailurePolicy policy) {
-  const Vector3<Scalar>& p_foot = side == Foot::kLeft ? targets.p_left_foot_W
-                                                      : targets.p_right_foot_W;
-  const Vector3<Scalar> p_foot_com = internal::rot_z(targets.yaw).transpose() *
-                                     (p_foot - targets.p_com_W);
-  const Vector3<Scalar> d = p_foot_com + geometry.static_com_T - geometry.hip_center_T(side);
+  const FootTargetTpl<Scalar> target = knot_foot_target(targets, side, geometry);
+  const Vector3<Scalar> d = target.p_T - geometry.hip_center_T(side);
   using std::cos;
   using std::sin;
-  const Scalar relative_yaw =
-      (side == Foot::kLeft ? targets.left_foot_yaw : targets.right_foot_yaw) - targets.yaw;
-  const Vector3<Scalar> x_hat(cos(relative_yaw), sin(relative_yaw), Scalar(0));
+  const Vector3<Scalar> x_hat(cos(target.relative_yaw), sin(target.relative_yaw), Scalar(0));
   return leg_inverse_kinematics(d, x_hat, geometry, policy);
 }
+
+/// A leg IK other than the closed form (control::NumericLegIk for any leg): the angles of one
+/// leg, hip down, that put its foot frame at the target (in the torso frame, flat, with the
+/// target's heading). `angles` arrives holding the previous knot's (a warm start). Returns
+/// kSolved, kClamped (best effort, under IkFailurePolicy::kClamp) or kFailed.
+template <typename Scalar>
+using LegIkSolverTpl = std::function<IkStatus(Foot side, const FootTargetTpl<Scalar>& target,
+                                              IkFailurePolicy policy, VectorX<Scalar>& angles)>;
+using LegIkSolver = LegIkSolverTpl<double>;
 
 /// How the base reference is propagated from the commands (§7).
 enum class BaseReferenceMode {
@@ -394,8 +435,12 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     const Scalar& x0, const Scalar& y0, const ReferenceOptionsTpl<Scalar>& options, const BodyLayout& layout,
     const LegGeometryTpl<Scalar>& geometry,
     const std::optional<LegAnglesPairTpl<std::type_identity_t<Scalar>>>& previous_legs =
-        std::nullopt) {
+        std::nullopt,
+    const LegIkSolverTpl<Scalar>& leg_ik = {}) {
   CIMPC_CHECK_SIZE(q_standing.size(), layout.nq, "q_standing");
+  if (!leg_ik && layout.leg_size() != BodyLayout::kLegSize)
+    throw ConfigError("hlip: the closed-form leg IK needs 5 leg joints, the layout has " +
+                      std::to_string(layout.leg_size()) + " (give a LegIkSolver)");
   CIMPC_CHECK_SIZE(plan.knots.size(), options.num_intervals + 1, "plan.knots");
   const HlipCommandTpl<Scalar>& command = plan.command.command;
   const IkFailurePolicy policy = options.ik_failure == IkFailureHandling::kClamp
@@ -406,8 +451,8 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
   const std::size_t n = plan.knots.size();
   std::vector<VectorX<Scalar>>& q = out.trajectory.q;
   q.assign(n, q_standing);
-  LegAnglesTpl<Scalar> last_left = leg_angles<Scalar>(q_standing, layout, Foot::kLeft);
-  LegAnglesTpl<Scalar> last_right = leg_angles<Scalar>(q_standing, layout, Foot::kRight);
+  VectorX<Scalar> last_left = leg_angles<Scalar>(q_standing, layout, Foot::kLeft);
+  VectorX<Scalar> last_right = leg_angles<Scalar>(q_standing, layout, Foot::kRight);
   if (previous_legs) {
     last_left = previous_legs->first;
     last_right = previous_legs->second;
@@ -419,18 +464,23 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     q[k].template segment<4>(BodyLayout::kQuaternionQ) = targets.quat_torso;
     q[k].template segment<3>(BodyLayout::kBasePositionQ) = targets.p_torso_W;
     if (options.arms == ArmReference::kZero) zero_arms(q[k], layout);
-    // leg IK with the failure policy (§6.2)
+    // leg IK with the failure policy (§6.2): the closed form, or the solver given
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
-      const LegIkResultTpl<Scalar> ik = knot_leg_ik(targets, side, geometry, policy);
-      LegAnglesTpl<Scalar>& last = side == Foot::kLeft ? last_left : last_right;
-      if (ik.status == IkStatus::kFailed) {
-        ++out.ik_failures;
+      VectorX<Scalar>& last = side == Foot::kLeft ? last_left : last_right;
+      IkStatus status;
+      if (leg_ik) {
+        VectorX<Scalar> angles = last;
+        status = leg_ik(side, knot_foot_target(targets, side, geometry), policy, angles);
+        if (status != IkStatus::kFailed) last = angles;
       } else {
-        if (ik.status == IkStatus::kClamped) ++out.ik_clamped;
-        last = ik.q;
+        const LegIkResultTpl<Scalar> ik = knot_leg_ik(targets, side, geometry, policy);
+        status = ik.status;
+        if (status != IkStatus::kFailed) last = ik.q;
       }
+      if (status == IkStatus::kFailed) ++out.ik_failures;
+      if (status == IkStatus::kClamped) ++out.ik_clamped;
       set_leg_angles(q[k], layout, side, last);
-      (side == Foot::kLeft ? out.left_status : out.right_status).push_back(ik.status);
+      (side == Foot::kLeft ? out.left_status : out.right_status).push_back(status);
     }
   }
 
@@ -510,6 +560,8 @@ struct ReferenceGeneratorParametersTpl {
   /// the robot, measured from its model (control::make_biped)
   BodyLayout layout;
   LegGeometryTpl<Scalar> geometry;
+  /// empty: the closed-form leg IK; otherwise this solver (a leg of another topology)
+  LegIkSolverTpl<Scalar> leg_ik;
 };
 using ReferenceGeneratorParameters = ReferenceGeneratorParametersTpl<double>;
 
@@ -569,7 +621,8 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
                           options.num_intervals, options.dt, params.hlip);
   const HlipCommandTpl<Scalar>& cmd = out.plan.command.command;
   HlipReferenceTpl<Scalar> hlip =
-      make_hlip_reference(out.plan, q_standing, x0, y0, options, params.layout, params.geometry, previous_legs);
+      make_hlip_reference(out.plan, q_standing, x0, y0, options, params.layout, params.geometry, previous_legs,
+                          params.leg_ik);
   out.hlip = std::move(hlip.trajectory);
   out.targets = std::move(hlip.targets);
   out.left_ik_status = std::move(hlip.left_status);

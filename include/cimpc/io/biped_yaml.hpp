@@ -4,6 +4,7 @@
 //
 //   name: my_biped
 //   urdf: my_biped.urdf                 # relative to this file
+//   leg_ik: closed_form                 # or numeric: six leg joints, the last an ankle roll
 //   legs:                               # hip yaw, hip roll, hip pitch, knee, ankle pitch
 //     left:  {joints: [...], foot: left_foot}
 //     right: {joints: [...], foot: right_foot}
@@ -45,9 +46,12 @@ inline std::vector<std::string> names(const YamlNode& node) {
 /// @throws YamlError naming file, line and key
 inline BipedDescription read_biped_description(const YamlNode& root) {
   using internal::biped_yaml::names;
-  const YamlMap top = root.as_map({"name", "urdf", "legs", "arms", "contact_spheres", "standing", "com_frame"});
+  const YamlMap top =
+      root.as_map({"name", "urdf", "leg_ik", "legs", "arms", "contact_spheres", "standing", "com_frame"});
   BipedDescription d;
   d.name = top.get<std::string>("name", "");
+  d.leg_ik = top.get_enum<LegIk>("leg_ik", {{"closed_form", LegIk::kClosedForm}, {"numeric", LegIk::kNumeric}},
+                                 LegIk::kClosedForm);
   if (top.has("urdf")) d.urdf = cimpc::internal::trajopt::resolve_path(root.file(), top.get<std::string>("urdf"));
   const YamlMap legs = top.at("legs").as_map({"left", "right"});
   std::optional<YamlMap> arms;
@@ -57,9 +61,10 @@ inline BipedDescription read_biped_description(const YamlNode& root) {
     BipedSideDescription& out = d.sides[static_cast<std::size_t>(s)];
     const YamlMap leg = legs.at(side).as_map({"joints", "foot"});
     out.leg_joints = names(leg.at("joints"));
-    if (static_cast<int>(out.leg_joints.size()) != kBipedLegJoints)
-      leg.fail("joints", "has " + std::to_string(out.leg_joints.size()) + " names, expected " +
-                             std::to_string(kBipedLegJoints) + " (hip yaw, hip roll, hip pitch, knee, ankle pitch)");
+    const int expected = biped_leg_joints(d.leg_ik);
+    if (static_cast<int>(out.leg_joints.size()) != expected)
+      leg.fail("joints", "has " + std::to_string(out.leg_joints.size()) + " names, expected " + std::to_string(expected) +
+                             " (" + biped_leg_order(d.leg_ik) + (d.leg_ik == LegIk::kClosedForm ? "; leg_ik: closed_form" : "; leg_ik: numeric") + ")");
     out.foot_frame = leg.get<std::string>("foot");
     if (arms && arms->has(side)) out.arm_joints = names(arms->at(side));
   }

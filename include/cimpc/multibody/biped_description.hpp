@@ -44,7 +44,8 @@ inline const char* side_name(Side side) { return side == Side::kLeft ? "left" : 
 /// One side of the robot, by name (what the description file says) and resolved (indices into
 /// the model, filled by resolve_biped).
 struct BipedSideDescription {
-  /// hip yaw, hip roll, hip pitch, knee, ankle pitch: the topology of the closed-form leg IK
+  /// hip yaw, hip roll, hip pitch, knee, ankle pitch (the topology of the closed-form leg IK),
+  /// then ankle roll for a six-joint leg (LegIk::kNumeric)
   std::vector<std::string> leg_joints;
   std::string foot_frame;
   std::vector<std::string> arm_joints;  ///< may be empty (a robot without arms)
@@ -69,11 +70,18 @@ struct ReferenceConfiguration {
   std::vector<std::pair<std::string, double>> joints;  ///< [rad] (or [m] for a prismatic joint)
 };
 
+/// How the reference generator finds a knot's leg angles.
+enum class LegIk {
+  kClosedForm,  ///< five joints: hip yaw (z), roll (x), pitch (y) meeting, knee and ankle pitch below
+  kNumeric,     ///< six joints (... ankle pitch, ankle roll): damped Newton on the foot's pose
+};
+
 /// A biped: a floating base, two sides, the roles of its contact spheres, its standing pose.
 struct BipedDescription {
   std::string name;
   std::string urdf;  ///< the robot file it describes (a path; empty when the file names none)
   std::array<BipedSideDescription, 2> sides;  ///< [left, right]
+  LegIk leg_ik = LegIk::kClosedForm;
   std::vector<SphereRoleEntry> spheres;       ///< every contact sphere of the model, once
   ReferenceConfiguration standing;            ///< where every walk starts and the MPC returns to
   /// a frame fixed to the base body whose origin the HLIP's COM stands for; empty: the
@@ -87,8 +95,16 @@ struct BipedDescription {
   const BipedSideDescription& side(Side s) const { return sides[static_cast<std::size_t>(s)]; }
 };
 
-/// The number of leg joints the description names (the closed-form IK's topology).
+/// The number of leg joints of the closed-form IK's topology, and of a six-joint leg.
 inline constexpr int kBipedLegJoints = 5;
+inline constexpr int kMaxBipedLegJoints = 6;
+
+/// The leg joints a description of this IK names.
+inline int biped_leg_joints(LegIk ik) { return ik == LegIk::kClosedForm ? kBipedLegJoints : kMaxBipedLegJoints; }
+inline const char* biped_leg_order(LegIk ik) {
+  return ik == LegIk::kClosedForm ? "hip yaw, hip roll, hip pitch, knee, ankle pitch"
+                                  : "hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll";
+}
 
 /// Resolves every name of `description` against `model`, in place.
 /// @throws ConfigError naming the item: a missing joint, frame or sphere; a leg or arm joint
@@ -112,9 +128,10 @@ inline void resolve_biped(const Model& model, BipedDescription& description) {
   for (const Side s : {Side::kLeft, Side::kRight}) {
     BipedSideDescription& d = description.sides[static_cast<std::size_t>(s)];
     const std::string side = side_name(s);
-    if (static_cast<int>(d.leg_joints.size()) != kBipedLegJoints)
-      fail(side + " leg: " + std::to_string(d.leg_joints.size()) + " joints, expected " +
-           std::to_string(kBipedLegJoints) + " (hip yaw, hip roll, hip pitch, knee, ankle pitch)");
+    const int expected = biped_leg_joints(description.leg_ik);
+    if (static_cast<int>(d.leg_joints.size()) != expected)
+      fail(side + " leg: " + std::to_string(d.leg_joints.size()) + " joints, expected " + std::to_string(expected) +
+           " (" + biped_leg_order(description.leg_ik) + ")");
     d.leg_q.clear();
     d.leg_v.clear();
     d.arm_q.clear();
