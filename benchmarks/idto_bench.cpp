@@ -2,15 +2,16 @@
 // one Gauss-Newton iteration, a warm-started 3-iteration MPC solve, and the iteration with
 // finite-difference partials (whole tau, or only the contact q-partial). Walking-like
 // reference: the base advances at 0.4 m/s with a 1 cm bob, hips, knees and arms swing in
-// anti-phase with a 0.8 s gait period around q0 of paper-config.yaml.
+// anti-phase with a 0.8 s gait period around the standing q0 (examples/achilles/achilles.yaml).
 //
 // Two settings on the same reference and warm start:
 //  - the humanoid MPC's ("achilles_N25" and its "..._central_differences" variants,
 //    BM_MpcSolve/achilles_N25_3it):
 //    exactly control::MpcParameters::paper_defaults() (the paper's weights, N, dt, Delta_0 = 10, no
-//    equality constraints: the paper relies on the base-torque penalty R = 100, idto-method.md
-//    §7). Only the reference differs from the closed loop (the walking-like one above instead
-//    of the HLIP reference). Until 2026-12-15 this was "achilles_N25_mpc_settings";
+//    equality constraints: the paper relies on the base-torque penalty R = 100,
+//    docs/method/idto.md#achilles-humanoid). Only the reference differs from the closed loop
+//    (the walking-like one above instead of the HLIP reference). Until 2026-12-15 this was
+//    "achilles_N25_mpc_settings";
 //  - generic IDTO ("..._constrained"): the bench weights below, six base equality constraints
 //    (the IDTO default, banded KKT), Delta_0 = 0.1.
 //
@@ -36,7 +37,8 @@ namespace {
 
 using namespace cimpc;
 
-// Walking-like reference around q0 with the [HUMANOID] weights of idto-method.md §10.2.
+// Walking-like reference around q0 with the paper's weights
+// (docs/method/idto.md#achilles-humanoid).
 idto::ProblemDefinition walking_problem(int N, double dt) {
   idto::ProblemDefinition p;
   p.num_steps = N;

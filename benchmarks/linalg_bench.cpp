@@ -1,7 +1,8 @@
-// Linear algebra of one Gauss-Newton iteration at the humanoid size (idto-method.md Appendix C):
+// Linear algebra of one Gauss-Newton iteration at the humanoid size
+// (docs/method/idto.md#humanoid-problem-size):
 // N = 25 steps, so N + 1 = 26 blocks of nv = 24 (tangent-space variant), 6 unactuated DoFs.
 // Factor + one solve of H, by the banded Cholesky, CHOLMOD and dense LDLT; the constrained step
-// by the banded KKT, the reference's Schur complement and the CHOLMOD Schur path.
+// by the banded KKT, the original IDTO code's Schur complement and the CHOLMOD Schur path.
 #include <random>
 
 #include <benchmark/benchmark.h>

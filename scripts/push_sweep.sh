@@ -5,7 +5,7 @@
 #   bash scripts/push_sweep.sh                         # proposed, walker.yaml, 35 pushes
 #   bash scripts/push_sweep.sh --controller hlip       # extra arguments go to achilles_walk
 #
-# The proposed and hlip controllers walk on a clock (hlip-reference.md §4.1-§4.2, lagged
+# The proposed and hlip controllers walk on a clock (docs/method/hlip.md#gait-clock, lagged
 # phase): a right stance starts at 7.04 s and lasts to 7.38 s, the left one to 7.74 s. The
 # sweep starts pushes at 7.04 s + k * 0.02 s, k = 0..34, so "phase" is the time since that
 # right-stance start; the fraction recovered is the success rate of a push at a uniformly

@@ -4,9 +4,9 @@
 set -euo pipefail
 
 # clang: the sanitizer build of scripts/test.sh (it compiles the tests in half GCC's time) and
-# the libFuzzer targets of scripts/fuzz.sh
+# the libFuzzer targets of scripts/fuzz.sh; python3 (standard library only): the references check
 required=(
-  build-essential clang cmake ninja-build pkg-config
+  build-essential clang cmake ninja-build pkg-config python3
   libeigen3-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libsuitesparse-dev
   libmujoco-dev catch2 libbenchmark-dev libcli11-dev
 )

@@ -152,3 +152,14 @@ set_tests_properties(tuning PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${cimpc_test_
 # self-test checks that the check finds planted violations.
 add_test(NAME layers COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh")
 add_test(NAME layers_self_test COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh" --self-test)
+
+# Every reference in code and docs resolves inside the repository (docs/building.md#references):
+# docs/<page>.md#anchor paths, Markdown links, no section numbers of notes a clone does not have.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME references COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/references/check_references.py" "${PROJECT_SOURCE_DIR}")
+  add_test(NAME references_self_test COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/references/check_references.py" --self-test)
+else()
+  # no silent pass: without an interpreter the check fails and says why
+  add_test(NAME references COMMAND sh -c "echo 'references: python3 is needed (scripts/setup.sh installs it)'; exit 1")
+endif()

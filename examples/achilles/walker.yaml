@@ -37,7 +37,7 @@ simulator:                  # the physics engine (its own contact model, not the
 # one per arm joint of the robot's description, `joints: {name: value}` by name over these; a
 # list with one value per velocity coordinate is accepted too. The robot itself (its standing
 # configuration, legs and arms) is in its description, achilles.yaml.
-pd:                         # joint PD at the simulator rate, on the MPC plan (§11.1)
+pd:                         # joint PD at the simulator rate, on the MPC plan (docs/method/hlip.md#low-level-tracking)
   kp:
     legs: {hip_yaw: 800, hip_roll: 800, hip_pitch: 800, knee: 900, ankle_pitch: 150, ankle_roll: 150}
     arms: 100               # shoulder pitch, roll, yaw, elbow
@@ -45,7 +45,7 @@ pd:                         # joint PD at the simulator rate, on the MPC plan (�
     legs: {hip_yaw: 10, hip_roll: 10, hip_pitch: 10, knee: 10, ankle_pitch: 1, ankle_roll: 1}
     arms: 5
 
-mpc:                        # the CI-MPC (IDTO), Table III of the paper
+mpc:                        # the CI-MPC (IDTO; paper Tables I, III; docs/method/hlip.md#mpc-set-up)
   num_steps: 25             # N
   time_step: 0.02           # [s] dt (cimpc: paper 0.05; 0.5 s horizon, finer contact timing)
   iterations: 3             # Gauss-Newton iterations per solve
@@ -76,7 +76,7 @@ mpc:                        # the CI-MPC (IDTO), Table III of the paper
     trust_region_max: 100000     # Delta_max
     scaling: true
     equality_constraints: false  # base forces are only penalized (R = 100)
-    contact:                     # the MPC's smooth compliant contact (§10.4)
+    contact:                     # the MPC's smooth compliant contact (docs/method/hlip.md#contact-model-inside-the-mpc)
       stiffness: 2000            # [N/m]
       smoothing: 0.005           # [m] (cimpc: paper 0.008)
       dissipation_velocity: 0.1  # [m/s]
@@ -85,7 +85,7 @@ mpc:                        # the CI-MPC (IDTO), Table III of the paper
 
 hlip:                       # reduced-order model and reference generator (HLIP block)
   t_ssp: 0.35               # [s] single-support duration (T_DSP = 0)
-  lagged_phase: true        # gait clock reads the previous tick's time (as coded, §4.2)
+  lagged_phase: true        # gait clock reads the previous tick's time (as coded, docs/method/hlip.md#phase)
   gravity: 9.81
   z_apex: 0.06              # [m] swing apex height (cimpc: paper 0.08)
   z_foot_offset: 0.0        # [m]

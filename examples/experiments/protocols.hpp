@@ -118,7 +118,7 @@ inline Json outcome_json(const control::RunResult& run) {
 }
 
 
-/// §13.1 of the protocols in docs/experiments.md: 0 -> 0.5 m/s over 4 s, hold 6 s, down over 4 s, 20 s.
+/// docs/experiments.md#protocol-velocity-tracking: 0 -> 0.5 m/s over 4 s, hold 6 s, down over 4 s, 20 s.
 inline control::Scenario velocity_profile_scenario(const ProtocolSettings& s, double duration) {
   control::Scenario sc = control::make_scenario("stand");
   sc.name = "velocity_profile";
@@ -325,7 +325,7 @@ inline std::vector<Protocol> make_protocols(const ProtocolSettings& s) {
       const std::uint64_t noise_seed = rng(), mass_seed = rng(), terrain_seed = rng();
       t.scenario.seed = static_cast<unsigned>(noise_seed & 0xffffffffu);
       t.scenario.state_noise_std = sx;
-      t.scenario.state_noise_on_quaternion = true;  // the paper's "every entry", no renormalization
+      t.scenario.state_noise_on_quaternion = true;  // the paper's "every entry" (then renormalized)
       t.scenario.state_noise_reach = s.noise_reach;
       Json draws = Json::object();
       if (sm > 0) {

@@ -1,9 +1,10 @@
 # Achilles standing on flat ground: hold the paper's standing configuration q0 for 1.25 s with
 # the base wrench constrained to zero, so the ground (six contact spheres: toes, heels, hands)
-# must carry the robot. Weights, q0 and contact parameters: the paper's MPC settings
-# (BipedLocomotion sim/config/config.yaml, see docs/trajopt.md), written per velocity coordinate
-# in v order: base rotation (3), base position (3), left leg (hip yaw, hip roll, hip pitch,
-# knee, ankle), left arm (shoulder pitch, roll, yaw, elbow), right leg, right arm.
+# must carry the robot. Weights, q0 and contact parameters: the paper's MPC settings (its
+# Table III, examples/achilles/paper.yaml, docs/method/idto.md#achilles-humanoid), written
+# per velocity coordinate in v order: base rotation (3), base position (3), left leg (hip yaw,
+# hip roll, hip pitch, knee, ankle), left arm (shoulder pitch, roll, yaw, elbow), right leg,
+# right arm.
 urdf: ../achilles/achilles.urdf
 floating_base: true
 environment:

@@ -1,4 +1,4 @@
-# Acrobot swing-up (idto-method.md §10.2): unactuated shoulder (tau = 0 enforced), actuated
+# Acrobot swing-up (docs/method/idto.md#acrobot): unactuated shoulder (tau = 0 enforced), actuated
 # elbow; from hanging (0, 0) to upright (3.1415, 0) in 2 s.
 urdf: acrobot.urdf
 floating_base: false
@@ -15,7 +15,7 @@ problem:
   Qf_v: [1.0, 1.0]
   unactuated_dofs: [0]
 solver:
-  max_iterations: 200   # §10.2 says 100; the constraint violation is 0.25 N m there, 1e-12 here
+  max_iterations: 200   # IDTO example: 100; the constraint violation is 0.25 N m there, 1e-12 here
   scaling: false
   equality_constraints: true
   trust_region_initial: 1000.0

@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- Planar one-legged hopper on a boom: the body slides along world x and z (unactuated
      prismatic joints, no pitch), a two-segment leg with actuated hip and knee about y, and one
-     foot sphere (r = 0.03 m) at the shin's end. Masses 1 / 0.2 / 0.1 kg as the §10.2 hopper.
+     foot sphere (r = 0.03 m) at the shin's end. Masses 1 / 0.2 / 0.1 kg as the IDTO hopper
+     (docs/method/idto.md#hopper).
      q = (x, z, hip, knee); z is the hip height above the ground plane z = 0. -->
 <robot name="hopper">
   <link name="world"/>

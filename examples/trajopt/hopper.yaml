@@ -1,5 +1,6 @@
-# Planar hopper (after the §10.2 hopper): move the body 0.5 m forward in 2 s; the foot has to
-# leave the ground to get there. q = (x, z, hip, knee); x, z unactuated.
+# Planar hopper (after the IDTO hopper, docs/method/idto.md#hopper): move the body 0.5 m
+# forward in 2 s; the foot has to leave the ground to get there. q = (x, z, hip, knee); x, z
+# unactuated.
 urdf: hopper.urdf
 floating_base: false
 environment:

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
-<!-- Pendulum for the §10.2 swing-up: a 0.25 kg bob 0.5 m below a pivot about y, damping
-     0.1 N m s (as tests/idto/solver_test.cpp: with 1 kg and R = 5 the optimum stays near
-     horizontal, see docs/idto.md). -->
+<!-- Pendulum for the IDTO example's swing-up (docs/method/idto.md#pendulum): a 0.25 kg bob
+     0.5 m below a pivot about y, damping 0.1 N m s (as tests/idto/solver_test.cpp: with 1 kg
+     and R = 5 the optimum stays near horizontal, see docs/idto.md). -->
 <robot name="pendulum">
   <link name="world"/>
   <joint name="pivot" type="continuous">

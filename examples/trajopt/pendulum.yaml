@@ -1,4 +1,5 @@
-# Pendulum swing-up (idto-method.md §10.2): from hanging (q = 0) to upright (q = 3.1415) in 2 s.
+# Pendulum swing-up (docs/method/idto.md#pendulum): from hanging (q = 0) to upright
+# (q = 3.1415) in 2 s.
 urdf: pendulum.urdf
 floating_base: false
 problem:

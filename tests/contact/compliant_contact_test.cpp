@@ -103,7 +103,7 @@ Vector3d random_tangent(std::mt19937& rng, const Vector3d& n, double length) {
 }
 
 ContactParameters hopper_parameters() {
-  ContactParameters p;  // §10.2 hopper
+  ContactParameters p;  // the IDTO hopper example (docs/method/idto.md#hopper)
   p.stiffness = 800;
   p.smoothing = 0.01;
   p.dissipation_velocity = 0.1;
@@ -152,7 +152,7 @@ std::vector<Inputs> random_inputs(const ContactParameters& p, int count, unsigne
   return inputs;
 }
 
-// Size of each term of the partials (§2.8), so that tolerances are relative to the terms and
+// Size of each term of the partials, so that tolerances are relative to the terms and
 // not to entries that cancel (near s = 2, d and d' vanish and the partials are tiny).
 struct Scales {
   double phi;
@@ -180,7 +180,7 @@ double max_relative_error(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& 
 
 }  // namespace
 
-TEST_CASE("contact parameters: defaults are the solver defaults of §2.7", "[compliant_contact]") {
+TEST_CASE("contact parameters: defaults are the IDTO solver defaults", "[compliant_contact]") {
   const ContactParameters p;
   CHECK(p.stiffness == 100.0);
   CHECK(p.dissipation_velocity == 0.1);
@@ -251,7 +251,7 @@ TEST_CASE("compliant contact: non-finite inputs throw NumericalError", "[complia
                   cimpc::NumericalError);
 }
 
-TEST_CASE("elastic force: limits and closed forms of §2.3", "[compliant_contact]") {
+TEST_CASE("elastic force: limits and closed forms", "[compliant_contact]") {
   ContactParameters p;
   p.stiffness = 2000;
   p.smoothing = 0.01;
@@ -428,7 +428,7 @@ TEST_CASE("compliant contact: f_n >= 0 and |f_t| <= mu f_n on extreme inputs",
   }
 }
 
-TEST_CASE("query cutoff: the examples of §2.6", "[compliant_contact]") {
+TEST_CASE("query cutoff: the examples of docs/contact.md", "[compliant_contact]") {
   ContactParameters p;
   p.smoothing = 0.01;
   p.stiffness = 2000;
@@ -446,7 +446,7 @@ TEST_CASE("query cutoff: the examples of §2.6", "[compliant_contact]") {
   CHECK(cimpc::elastic_force(p, cutoff_b * 1.01) < cimpc::kContactForceEpsilon);
 }
 
-TEST_CASE("elastic force: static penetration of the mini cheetah example of §2.7",
+TEST_CASE("elastic force: static penetration of the IDTO mini cheetah example",
           "[compliant_contact]") {
   ContactParameters p;
   p.stiffness = 2000;

@@ -101,8 +101,9 @@ VectorXd contact_tau(const Model& model, const Environment& env, const VectorXd&
   return tau;
 }
 
-// AutoDiffScalar cannot add an empty derivative vector to a sized one (docs/contact.md §6):
-// every constant that meets a variable gets explicit zero derivatives of size nd.
+// AutoDiffScalar cannot add an empty derivative vector to a sized one
+// (docs/contact.md#autodiff-notes): every constant that meets a variable gets explicit zero
+// derivatives of size nd.
 void zero_derivatives(AD& x, int nd) { x.derivatives() = VectorXd::Zero(nd); }
 template <typename Derived>
 void zero_derivatives(Eigen::MatrixBase<Derived>& x, int nd) {

@@ -8,7 +8,8 @@
 
 using namespace cimpc::hlip;
 
-TEST_CASE("blending: alpha values of hlip-reference 9", "[blending]") {
+// the alpha table of docs/method/hlip.md#reference-blending (the paper's rho)
+TEST_CASE("blending: alpha values at tabulated phi", "[blending]") {
   const BlendParameters p;
   const double phis[] = {0.0, 0.25, 0.5, 0.75, 1.0};
   const double alphas[] = {0.0067, 0.076, 0.5, 0.924, 0.9933};

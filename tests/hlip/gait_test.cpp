@@ -89,7 +89,8 @@ TEST_CASE("gait: the switch latches stance, swing start and stance yaw", "[gait]
   CHECK_FALSE(clock.switched);
 }
 
-TEST_CASE("gait: partition examples of hlip-reference 4.3", "[gait]") {
+// the examples of docs/method/hlip.md#partition-of-the-horizon-into-steps
+TEST_CASE("gait: partition examples", "[gait]") {
   const auto phases_of = [](const std::vector<HorizonStep>& steps) {
     std::vector<std::vector<double>> out;
     for (const auto& s : steps) out.push_back(s.phases);

@@ -16,7 +16,7 @@ namespace {
 // target when the planner's phase reaches T_SSP, i.e. at (m + 1) T_SSP (+ one tick with the
 // lagged clock), which is how a tracked reference puts the foot down; the clock latches it at
 // its next switch. The feet's yaw follows the heading wz t, as the base reference makes the
-// robot turn (§3.7). Velocities are averaged over two-step cycles between touchdowns, in the
+// robot turn (docs/method/hlip.md#3d-composition-and-frames). Velocities are averaged over two-step cycles between touchdowns, in the
 // heading frame at mid-cycle.
 struct RomRun {
   Eigen::Vector2d mean_velocity_heading = Eigen::Vector2d::Zero();
@@ -236,7 +236,7 @@ TEST_CASE("hlip3d: the ROM follows a turning heading", "[hlip3d]") {
   command.wz = 0.2;  // rad/s; the HLIP itself ignores it, the heading comes from the feet
   const RomRun run = simulate_rom(command, 12.0, 4.0, true);
   CHECK(run.mean_velocity_heading.x() == Approx(0.4).margin(0.03));
-  // the HLIP frame is re-latched only at switches and never plans the turn (§3.7): it trails
+  // the HLIP frame is re-latched only at switches and never plans the turn (as coded): it trails
   // the heading, which shows up as a small sideways drift (measured -0.054 m/s at wz = 0.2)
   CHECK(run.mean_velocity_heading.y() == Approx(0.0).margin(0.08));
   // the walking direction turned with the heading: wz times the time between the cycles

@@ -28,7 +28,8 @@ Vector2<double> rk4_flow(const Vector2<double>& x0, double lambda, double tau, i
 
 }  // namespace
 
-TEST_CASE("hlip: constants match the table of hlip-reference 3.5", "[hlip]") {
+// the table of docs/method/hlip.md#foot-placement-feedback
+TEST_CASE("hlip: constants match the tabulated values", "[hlip]") {
   struct Row {
     double z0, lambda, sigma1, sigma2, kd, p1_p, p1_v, p2_v;
   };

@@ -15,7 +15,7 @@ namespace {
 
 const LegGeometry kGeometry = cimpc::test::achilles::leg_geometry();
 
-// independent reference: the URDF joint chain of models/README.md §2, composed joint by joint
+// independent reference: the leg joint chain of examples/achilles/achilles.urdf, composed joint by joint
 // (origin offset in the parent, then the rotation about the joint axis)
 struct Pose {
   Mat3 R = Mat3::Identity();
@@ -91,7 +91,8 @@ TEST_CASE("leg_inverse_kinematics: FK(IK(y)) == y on 2000 random reachable targe
   CHECK(worst_angle < 1e-9);  // the branch choice (a_y > 0, knee >= 0) is unique in the limits
 }
 
-TEST_CASE("leg_inverse_kinematics: flat-foot examples of hlip-reference 6.2", "[leg_ik]") {
+// the example of docs/method/hlip.md#closed-form-leg-ik
+TEST_CASE("leg_inverse_kinematics: flat-foot examples", "[leg_ik]") {
   // feet 0.15 m to the side of the COM point, COM point z0 above the ankle
   const auto solve = [](double z0) {
     const Vec3 p_foot_com(0.0, 0.15, -z0);
@@ -102,7 +103,7 @@ TEST_CASE("leg_inverse_kinematics: flat-foot examples of hlip-reference 6.2", "[
   CHECK(high.status == IkStatus::kSolved);
   CHECK(high.q(0) == Approx(0.0).margin(1e-12));
   CHECK(high.q(1) == Approx(0.124).margin(1e-3));
-  // the reference quotes these as approximate ("~"); pitch and ankle agree to 2.5 mrad
+  // three-decimal values; pitch and ankle agree to 2.5 mrad
   CHECK(high.q(2) == Approx(-0.480).margin(3e-3));
   CHECK(high.q(3) == Approx(0.969).margin(1e-3));
   CHECK(high.q(4) == Approx(-0.489).margin(3e-3));

@@ -90,7 +90,7 @@ TEST_CASE("reference_generator: zero command gives the standing reference", "[re
     // only alpha(0) of the HLIP difference remains, on the legs
     CHECK(dq.cwiseAbs().maxCoeff() <=
           ref.alpha * (ref.hlip.q[k] - ref.standing.q[k]).cwiseAbs().maxCoeff() + 1e-12);
-    CHECK(dq.head<7>().isZero());  // base identical after §7
+    CHECK(dq.head<7>().isZero());  // base identical after the base overwrite
     worst = std::max(worst, dq.cwiseAbs().maxCoeff());
   }
   CHECK(worst < 0.01);  // rad

@@ -1,5 +1,5 @@
-// IDTO with compliant contact (idto-method.md §2): derivatives with active contact against
-// finite differences, and Achilles standing on flat ground.
+// IDTO with compliant contact (docs/method/idto.md#contact-forces): derivatives with active
+// contact against finite differences, and Achilles standing on flat ground.
 
 #include <catch2/catch.hpp>
 
@@ -39,7 +39,7 @@ idto::SolverParameters stiff_contact() {
   return params;
 }
 
-// Standing still at q0 with the [HUMANOID] weights.
+// Standing still at q0 with the paper's weights.
 idto::ProblemDefinition achilles_standing(const Model& model, int N, double dt) {
   idto::ProblemDefinition p;
   p.num_steps = N;
@@ -152,7 +152,7 @@ TEST_CASE("Achilles stands on flat ground with small base wrench (N = 25, dt = 0
   REQUIRE(model.nv == 24);
   REQUIRE(model.contact_spheres.size() >= 4);
   const idto::ProblemDefinition p = achilles_standing(model, 25, 0.05);
-  // contact parameters of paper-config.yaml
+  // the paper's contact parameters (examples/achilles/walker.yaml + paper.yaml)
   idto::SolverParameters params;
   params.contact.stiffness = 2000;
   params.contact.dissipation_velocity = 0.1;

@@ -1,5 +1,6 @@
-// Partials, gradient and Gauss-Newton Hessian of the IDTO cost (idto-method.md §3-§4) against
-// closed forms and central finite differences in the tangent space.
+// Partials, gradient and Gauss-Newton Hessian of the IDTO cost
+// (docs/method/idto.md#partial-derivatives) against closed forms and central finite
+// differences in the tangent space.
 
 #include <catch2/catch.hpp>
 
@@ -66,7 +67,7 @@ void check_derivatives(const Model& model, int N, unsigned seed) {
   CHECK(max_abs(g - g_fd) / g_scale < 1e-6);
   CHECK(max_abs(g.head(model.nv)) == 0.0);
 
-  // Gauss-Newton Hessian vs J^T J of the finite-difference residual Jacobian (§3.2)
+  // Gauss-Newton Hessian vs J^T J of the finite-difference residual Jacobian
   const Eigen::MatrixXd Jr = numerical_residual_jacobian(opt, model, rp.q, 1e-6);
   Eigen::MatrixXd H_fd = Jr.transpose() * Jr;
   H_fd.topLeftCorner(model.nv, model.nv).setIdentity();
@@ -80,7 +81,7 @@ void check_derivatives(const Model& model, int N, unsigned seed) {
 
 }  // namespace
 
-TEST_CASE("pendulum partials match the closed forms of §4.9", "[idto][derivatives]") {
+TEST_CASE("pendulum partials match the closed forms of the chain rule", "[idto][derivatives]") {
   Model model = build_pendulum<double>(1.0, 0.5);
   model.damping[0] = 0.1;
   const int N = 6;

@@ -1,4 +1,4 @@
-// Validation of ProblemDefinition (named errors for bad problems, issue §5).
+// Validation of ProblemDefinition (named errors for bad problems).
 
 #include <catch2/catch.hpp>
 

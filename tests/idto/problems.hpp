@@ -64,7 +64,7 @@ inline std::vector<Eigen::VectorXd> perturbed(const Model& model,
   return out;
 }
 
-/// The pendulum swing-up of idto-method.md §10.2 (m = 1, l = 1 of build_pendulum).
+/// The pendulum swing-up of the IDTO example (docs/method/idto.md#pendulum).
 inline idto::ProblemDefinition pendulum_swing_up(int N = 40, double dt = 0.05) {
   idto::ProblemDefinition p;
   p.num_steps = N;

@@ -1,5 +1,6 @@
-// Trust-region solves (idto-method.md §5): pendulum swing-up, a free-floating box (quaternion
-// path), the ratio test and radius updates, warm start and MPC shift, no allocation.
+// Trust-region solves (docs/method/idto.md#trust-region-method): pendulum swing-up, a
+// free-floating box (quaternion path), the ratio test and radius updates, warm start and MPC
+// shift, no allocation.
 
 #include <catch2/catch.hpp>
 
@@ -41,9 +42,10 @@ idto::ProblemDefinition box_problem(const Model& model, int N, double dt) {
 
 }  // namespace
 
-TEST_CASE("pendulum swing-up reaches the upright goal (§10.2 settings)", "[idto][solve]") {
-  // §10.2 weights, N, dt and guess. The bob is 0.25 kg: with 1 kg and R = 5 staying near
-  // horizontal (L = 57.9) is cheaper than any swing-up (L ~ 60.8), see docs/idto.md.
+TEST_CASE("pendulum swing-up reaches the upright goal (IDTO example settings)", "[idto][solve]") {
+  // The IDTO example's weights, N, dt and guess (docs/method/idto.md#pendulum). The bob is
+  // 0.25 kg: with 1 kg and R = 5 staying near horizontal (L = 57.9) is cheaper than any
+  // swing-up (L ~ 60.8), see docs/idto.md.
   const double mass = 0.25;
   const Model model = damped_pendulum(mass);
   const idto::ProblemDefinition p = test::pendulum_swing_up();
@@ -73,7 +75,7 @@ TEST_CASE("pendulum swing-up reaches the upright goal (§10.2 settings)", "[idto
     }
     CHECK(std::isfinite(it.cost));
   }
-  // tau_t = m l^2 a_t + m g l sin(q_{t+1}) + b v_{t+1} holds along the solution (§1.4)
+  // tau_t = m l^2 a_t + m g l sin(q_{t+1}) + b v_{t+1} holds along the solution
   const double ml2 = mass * 0.25 + 1e-3;
   Data data(model);
   for (int t = 0; t < p.num_steps; ++t) {
@@ -83,7 +85,7 @@ TEST_CASE("pendulum swing-up reaches the upright goal (§10.2 settings)", "[idto
   }
 }
 
-TEST_CASE("trust-region ratio and radius updates follow §5.3-§5.4", "[idto][solve]") {
+TEST_CASE("trust-region ratio and radius updates follow the trust-region rules", "[idto][solve]") {
   const Model model = damped_pendulum();
   idto::SolverParameters params;
   params.max_iterations = 30;
@@ -296,7 +298,7 @@ TEST_CASE("convergence checks stop the solve with status kConverged", "[idto][so
   idto::SolverParameters params;
   params.max_iterations = 200;
   params.check_convergence = true;
-  params.cost_reduction_rel_tol = 1e-5;  // as the reference's pendulum tests
+  params.cost_reduction_rel_tol = 1e-5;  // as the original IDTO code's pendulum tests
   idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(), params);
   idto::Solution solution;
   idto::SolverStats stats;
@@ -306,7 +308,7 @@ TEST_CASE("convergence checks stop the solve with status kConverged", "[idto][so
 }
 
 TEST_CASE("scaling changes neither the cost landscape nor the Gauss-Newton point", "[idto][solve]") {
-  // with a huge radius the dogleg takes the full Gauss-Newton step, scaled or not (§6)
+  // with a huge radius the dogleg takes the full Gauss-Newton step, scaled or not
   const Model model = build_free_box<double>();
   const idto::ProblemDefinition p = box_problem(model, 6, 0.05);
   idto::SolverParameters scaled, unscaled;

@@ -109,7 +109,7 @@ TEST_CASE("constrained_step: matches the dense KKT solution", "[constrained_step
       CHECK((J_dense * dx + h).norm() <= 1e-9 * (1.0 + h.norm()));
       CHECK((H_dense * dx + J_dense.transpose() * lambda + g).norm() <=
             1e-9 * (1.0 + g.norm() + H_dense.norm() * dx.norm()));
-      // lambda follows the reference formula (J H^-1 J^T)^-1 (h - J H^-1 g) of §7.2
+      // lambda follows the Schur-complement formula (J H^-1 J^T)^-1 (h - J H^-1 g)
       const Eigen::LDLT<Eigen::MatrixXd> H_ldlt(H_dense);
       const Eigen::MatrixXd S = J_dense * H_ldlt.solve(J_dense.transpose());
       const Eigen::VectorXd lambda_formula =
@@ -120,7 +120,7 @@ TEST_CASE("constrained_step: matches the dense KKT solution", "[constrained_step
 }
 
 TEST_CASE("constrained_step: IDTO layout with fixed q_0 block", "[constrained_step]") {
-  // H_00 = I uncoupled, h_0 depends on q_1 only, h_1 not on q_0 (§3.4, §7.1)
+  // H_00 = I uncoupled, h_0 depends on q_1 only, h_1 not on q_0
   std::mt19937 rng(77);
   const int n = 8, bs = 5, m = 7, nc = 2;
   PentaDiagonalMatrix H(n, bs);

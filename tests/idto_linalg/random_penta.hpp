@@ -30,8 +30,9 @@ inline Eigen::VectorXd random_vector(std::mt19937& rng, int size) {
 }
 
 /// Random SPD block-pentadiagonal matrix with the structure of a Gauss-Newton Hessian
-/// (idto-method.md §3.5): H = sum_t J_t^T J_t + shift I, where the residual block t depends on
-/// the unknown blocks t-1, t, t+1, so that H couples blocks at distance <= 2.
+/// (docs/method/idto.md#block-pentadiagonal-structure): H = sum_t J_t^T J_t + shift I, where
+/// the residual block t depends on the unknown blocks t-1, t, t+1, so that H couples blocks at
+/// distance <= 2.
 template <int BlockSize = Eigen::Dynamic>
 void fill_random_spd(std::mt19937& rng, idto::PentaDiagonalMatrixTpl<double, BlockSize>& H,
                      double shift = 1e-3) {

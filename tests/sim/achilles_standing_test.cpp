@@ -11,7 +11,8 @@ using Eigen::VectorXd;
 
 namespace {
 
-// the paper's joint gains (hlip-reference.md §11.1), per velocity index
+// the paper's joint PD gains (its parameter file: examples/achilles/walker.yaml `pd:`), per
+// velocity index
 sim::PdGains paper_gains(const Model& model) {
   sim::PdGains gains{VectorXd::Zero(model.nv), VectorXd::Zero(model.nv)};
   const double leg_kp[5] = {800, 800, 800, 900, 150}, leg_kd[5] = {10, 10, 10, 10, 1};

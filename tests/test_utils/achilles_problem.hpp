@@ -1,7 +1,7 @@
 #pragma once
 
-// The [HUMANOID] cost weights of idto-method.md §10.2 for Achilles, shared by the IDTO tests
-// and benchmarks (q0 is test::achilles_q0() of models.hpp).
+// The paper's cost weights for Achilles (paper Table III; docs/method/idto.md#achilles-humanoid),
+// shared by the IDTO tests and benchmarks (q0 is test::achilles_q0() of models.hpp).
 
 #include <Eigen/Core>
 
@@ -11,7 +11,7 @@
 namespace cimpc::test {
 
 /// Sets Qq, Qv, R (v order: base rotation, base position, left leg, left arm, right leg, right
-/// arm) to the [HUMANOID] weights and the terminal weights to 10x.
+/// arm) to the paper's weights and the terminal weights to 10x.
 inline void set_achilles_weights(idto::ProblemDefinition& p) {
   p.Qq.resize(24);
   p.Qv.resize(24);

@@ -15,8 +15,9 @@ inline std::string achilles_urdf_path() {
   return std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/achilles.urdf";
 }
 
-/// The standing configuration q0 of paper-config.yaml (quaternion w x y z, base position,
-/// left leg, left arm, right leg, right arm: the layout of the models README), normalized.
+/// The paper's standing configuration q0 (examples/achilles/achilles.yaml; quaternion w x y z,
+/// base position, left leg, left arm, right leg, right arm: the layout of the models README),
+/// normalized.
 inline Eigen::VectorXd achilles_q0() {
   Eigen::VectorXd q(25);
   q << 1.0, -0.0, 0.0031, -0.0, 0.0, 0.0, 0.9501,                    //

@@ -11,8 +11,8 @@
 
 namespace cimpc {
 
-/// Global parameters of the compliant contact model (idto-method.md §2.3-§2.4). Defaults are
-/// the solver defaults of §2.7; every example overrides at least the smoothing (§10.2).
+/// Global parameters of the compliant contact model (docs/contact.md#compliant-force-law).
+/// Defaults are the original IDTO solver's; every example overrides at least the smoothing.
 template <typename Scalar>
 struct ContactParametersTpl {
   Scalar stiffness = Scalar(100);             ///< k [N/m], > 0
@@ -38,10 +38,10 @@ struct ContactParametersTpl {
 
 using ContactParameters = ContactParametersTpl<double>;
 
-/// Force below which a pair is dropped by the query cutoff (§2.6): sqrt(double epsilon) [N].
+/// Force below which a pair is dropped by the query cutoff: sqrt(double epsilon) [N].
 inline constexpr double kContactForceEpsilon = 1.4901161193847656e-08;
 
-/// Above this value of -phi/sigma the elastic force is -k phi exactly (§2.3 guard [REF]):
+/// Above this value of -phi/sigma the elastic force is -k phi exactly (the overflow guard):
 /// 1 + e^x rounds to e^x in double.
 inline constexpr double kSoftplusGuard = 37.0;
 
@@ -69,7 +69,7 @@ struct ContactForceTpl {
 
 using ContactForce = ContactForceTpl<double>;
 
-/// Elastic normal force with force at a distance (§2.3):
+/// Elastic normal force with force at a distance (docs/contact.md#where-the-law-comes-from):
 ///   f_c(phi) = sigma k ln(1 + exp(-phi/sigma)),  and f_c = -k phi when -phi/sigma >= 37.
 /// Evaluated without overflow for any finite phi; f_c >= 0.
 /// @throws NumericalError if phi is not finite; ConfigError if the parameters are invalid
@@ -77,12 +77,12 @@ template <typename Scalar>
 Scalar elastic_force(const ContactParametersTpl<Scalar>& parameters,
                      const std::type_identity_t<Scalar>& phi);
 
-/// d f_c / d phi = -k / (1 + exp(phi/sigma)) (§2.3), exactly -k under the guard.
+/// d f_c / d phi = -k / (1 + exp(phi/sigma)), exactly -k under the guard.
 template <typename Scalar>
 Scalar elastic_force_derivative(const ContactParametersTpl<Scalar>& parameters,
                                 const std::type_identity_t<Scalar>& phi);
 
-/// Smoothed Hunt-Crossley factor (§2.3), s = v_n / v_d:
+/// Smoothed Hunt-Crossley factor, s = v_n / v_d:
 ///   d(s) = 1 - s (s < 0),  (s - 2)^2 / 4 (0 <= s < 2),  0 (s >= 2).  C^1, >= 0.
 template <typename Scalar>
 Scalar dissipation_factor(const Scalar& s);
@@ -91,12 +91,13 @@ Scalar dissipation_factor(const Scalar& s);
 template <typename Scalar>
 Scalar dissipation_factor_derivative(const Scalar& s);
 
-/// Query cutoff (§2.6): the distance beyond which f_c < kContactForceEpsilon,
+/// Query cutoff (docs/contact.md#query-cutoff): the distance beyond which
+/// f_c < kContactForceEpsilon,
 ///   phi_max = -sigma ln(exp(eps_f / (sigma k)) - 1)  ~  sigma ln(sigma k / eps_f).
 template <typename Scalar>
 Scalar query_cutoff_distance(const ContactParametersTpl<Scalar>& parameters);
 
-/// Force on B for one pair (§2.3-§2.5): f_n = f_c(phi) d(v_n/v_d),
+/// Force on B for one pair: f_n = f_c(phi) d(v_n/v_d),
 /// f_t = -mu f_n v_t / sqrt(v_s^2 + |v_t|^2), f = f_n n + f_t (A receives -f).
 /// @param phi    signed distance [m]
 /// @param n      unit normal from A to B, in W (3)
@@ -110,8 +111,8 @@ const ContactForceTpl<Scalar>& calc_contact_force(
     const std::type_identity_t<Vector3<Scalar>>& n,
     const std::type_identity_t<Vector3<Scalar>>& v_rel, ContactForceTpl<Scalar>& out);
 
-/// Same as calc_contact_force plus the exact partials (§2.8), with a = n - mu t,
-/// t = v_t / rho, rho = sqrt(v_s^2 + |v_t|^2), T = (I - t t^T) / rho:
+/// Same as calc_contact_force plus the exact partials (docs/contact.md#exact-partials), with
+/// a = n - mu t, t = v_t / rho, rho = sqrt(v_s^2 + |v_t|^2), T = (I - t t^T) / rho:
 ///   df/dphi  = f_c'(phi) d a
 ///   df/dv_rel = a (f_c d'/v_d) n^T - mu f_n T (I - n n^T)
 ///   df/dn    = a (f_c d'/v_d) v_rel^T + f_n I + mu f_n T (n v_rel^T + v_n I)
@@ -171,7 +172,7 @@ Scalar logistic(const Scalar& x) {
 template <typename Scalar>
 Scalar elastic_force_unchecked(const ContactParametersTpl<Scalar>& p, const Scalar& phi) {
   const Scalar x = -phi / p.smoothing;
-  // the [REF] guard: the linear spring exactly, deep in penetration
+  // the guard: the linear spring exactly, deep in penetration
   if (x >= Scalar(kSoftplusGuard)) return -p.stiffness * phi;
   return p.smoothing * p.stiffness * softplus(x);
 }
@@ -212,14 +213,14 @@ Scalar contact_force_values(const ContactParametersTpl<Scalar>& p, const Scalar&
                             const Vector3<Scalar>& n, const Vector3<Scalar>& v_rel,
                             ContactForceTpl<Scalar>& out) {
   using std::sqrt;
-  // normal and tangential relative velocity (§2.2)
+  // normal and tangential relative velocity
   out.v_n = n.dot(v_rel);
   out.v_t = v_rel - out.v_n * n;
-  // normal force f_c(phi) d(v_n / v_d) (§2.3)
+  // normal force f_c(phi) d(v_n / v_d)
   out.f_c = elastic_force_unchecked<Scalar>(p, phi);
   out.d = dissipation_factor<Scalar>(out.v_n / p.dissipation_velocity);
   out.f_n = out.f_c * out.d;
-  // regularized Coulomb friction (§2.4); rho >= v_s > 0, so v_t = 0 is safe
+  // regularized Coulomb friction; rho >= v_s > 0, so v_t = 0 is safe
   const Scalar rho = sqrt(p.stiction_velocity * p.stiction_velocity + out.v_t.squaredNorm());
   out.f_t = (-p.friction_coefficient * out.f_n / rho) * out.v_t;
   out.f = out.f_n * n + out.f_t;

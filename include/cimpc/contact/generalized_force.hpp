@@ -57,13 +57,13 @@ struct ContactGeneralizedForceWorkspaceTpl {
 using ContactGeneralizedForceWorkspace = ContactGeneralizedForceWorkspaceTpl<double>;
 
 /// Generalized contact force of every robot sphere against every environment shape within the
-/// query cutoff phi_max (idto-method.md §2.5):
+/// query cutoff phi_max (docs/contact.md#into-generalized-coordinates):
 ///   tau -= sum_pairs J_c(q)^T f(phi(q), n(q), v_rel(q, v)),   v_rel = J_c v,
 /// J_c = point_jacobian of the sphere's body at the contact point p_WC(q) (the witness-point
 /// midpoint, which moves with q through SignedDistance::dp_WC_dc).
 /// Needs forward_kinematics(model, data, q) (data.X_WB, data.J at q).
 /// Optional outputs, accumulated (+=) in the public tangent layout of configuration.hpp:
-///   dtau_dq  exact d tau_c / d q, tangent directions q ⊕ e_j (docs/contact.md §5);
+///   dtau_dq  exact d tau_c / d q, tangent directions q ⊕ e_j (derivation: same page);
 ///   dtau_dv  d tau_c / d v = -J_c^T (df/dv_rel) J_c;
 ///   sphere_forces  net force on each sphere (model.contact_spheres order), overwritten.
 /// Derivatives need nv x nv outputs. Free joints must be children of the world (as in cimpc).
@@ -187,7 +187,7 @@ bool add_contact_generalized_forces(const ModelTpl<Scalar>& model, const DataTpl
     }
 
     for (const SignedDistanceTpl<Scalar>& pair : ws.pairs) {
-      // J_c: translational Jacobian of B's material point at the contact point (§2.2)
+      // J_c: translational Jacobian of B's material point at the contact point
       point_jacobian(model, data, sphere.body, pair.p_WC, ws.Jc);
       const Vector3<Scalar> v_rel = ws.Jc * v;
       ContactForceTpl<Scalar>& cf = ws.force;
@@ -196,7 +196,7 @@ bool add_contact_generalized_forces(const ModelTpl<Scalar>& model, const DataTpl
       } else {
         calc_contact_force(parameters, pair.phi, pair.n, v_rel, cf);
       }
-      // §2.5: tau_contact = -J_c^T f
+      // tau_contact = -J_c^T f
       tau.noalias() -= ws.Jc.transpose() * cf.f;
       if (sphere_forces) sphere_forces[s] += cf.f;
       if (!derivatives) continue;

@@ -15,12 +15,12 @@
 namespace cimpc {
 
 /// Signed distance between one environment shape A and one robot sphere B (world centre c,
-/// radius r), with its derivatives in c (idto-method.md §2.1-§2.2). Everything is in W.
+/// radius r), with its derivatives in c (docs/contact.md#conventions). Everything is in W.
 ///   phi     signed distance [m], < 0 when penetrating
 ///   n       unit normal from A to B, so phi grows when B moves along +n
 ///   p_WCa   witness point on A: closest point of A's surface (deepest when penetrating)
 ///   p_WCb   witness point on B: c - r n
-///   p_WC    contact point, the midpoint (p_WCa + p_WCb) / 2 (§2.2)
+///   p_WC    contact point, the midpoint (p_WCa + p_WCb) / 2
 ///   dphi_dc d phi / d c (3), equal to n wherever phi is differentiable
 ///   dn_dc   d n / d c (3x3), rows: components of n; columns: components of c
 ///   dp_WC_dc d p_WC / d c (3x3)
@@ -78,10 +78,10 @@ const SignedDistanceTpl<Scalar>& calc_signed_distance(
     const std::type_identity_t<Scalar>& r, SignedDistanceTpl<Scalar>& out);
 
 /// All pairs of one robot sphere with the environment whose signed distance is <= phi_max
-/// (the query cutoff of §2.6; pass +infinity for every pair). Clears `out` and appends one
-/// entry per pair, in the order half-spaces, boxes, spheres, with kind and index set. Boxes
-/// are first tested against their bounding sphere. With out.capacity() >= env.num_shapes()
-/// (reserve once) the call does not allocate.
+/// (the query cutoff, docs/contact.md#query-cutoff; pass +infinity for every pair). Clears
+/// `out` and appends one entry per pair, in the order half-spaces, boxes, spheres, with kind
+/// and index set. Boxes are first tested against their bounding sphere. With
+/// out.capacity() >= env.num_shapes() (reserve once) the call does not allocate.
 /// @return the number of pairs written
 template <typename Scalar>
 int calc_signed_distances(const EnvironmentTpl<Scalar>& env,
@@ -113,7 +113,7 @@ Scalar degenerate_squared_distance() {
   return Scalar(std::numeric_limits<Scalar>::min());
 }
 
-// the sphere side of every pair: p_WCb = c - r n and the midpoint contact point (§2.2).
+// the sphere side of every pair: p_WCb = c - r n and the midpoint contact point.
 template <typename Scalar>
 void finish_robot_sphere_side(const Vector3<Scalar>& c, const Scalar& r,
                               const Vector3<Scalar>& p_WCa, const Matrix3<Scalar>& dp_WCa_dc,
@@ -128,7 +128,7 @@ template <typename Scalar>
 void half_space_distance(const HalfSpaceTpl<Scalar>& half_space, const Vector3<Scalar>& c,
                          const Scalar& r, SignedDistanceTpl<Scalar>& out) {
   const Vector3<Scalar>& n = half_space.n;
-  // height of the centre above the plane; phi subtracts the radius (§2.1 closed form)
+  // height of the centre above the plane; phi subtracts the radius (closed form)
   const Scalar height = n.dot(c) - half_space.h;
   out.kind = ShapeKind::kHalfSpace;
   out.phi = height - r;

@@ -8,7 +8,7 @@
 
 namespace cimpc::control {
 
-/// HLIP-only baseline (§12): the reference at every step (WalkerParameters::reference, 3 knots
+/// HLIP-only baseline (docs/method/hlip.md#hlip-only): the reference at every step (WalkerParameters::reference, 3 knots
 /// 5 ms apart); knot 0 and its forward difference to knot 1 are the leg targets, arms at zero,
 /// no feed-forward.
 class HlipController final : public WalkingController {

@@ -12,10 +12,11 @@
 
 namespace cimpc::control {
 
-/// CI-MPC (§10): every replan period IDTO tracks the reference from the measured state,
-/// warm-started from the previous plan; at every step the plan at that time gives the joints'
-/// PD target and tau* as feed-forward (§11.1). ControllerKind::kProposed and kMpc differ only
-/// in the reference: blended by alpha(phi), or the standing one (alpha = 0).
+/// CI-MPC (docs/method/hlip.md#mpc-set-up): every replan period IDTO tracks the reference from
+/// the measured state, warm-started from the previous plan; at every step the plan at that time
+/// gives the joints' PD target and tau* as feed-forward (docs/method/hlip.md#low-level-tracking).
+/// ControllerKind::kProposed and kMpc differ only in the reference: blended by alpha(phi), or
+/// the standing one (alpha = 0).
 class MpcController final : public WalkingController {
  public:
   /// @param environment what the MPC's contact model knows (Scenario::controller_environment)

@@ -78,7 +78,7 @@ inline double percentile(std::vector<double> values, double p) {
 
 }  // namespace internal
 
-/// The scores of a run (§13), accumulated after each simulator step: touchdowns heel or toe
+/// The scores of a run (docs/experiments.md#protocols), accumulated after each simulator step: touchdowns heel or toe
 /// first, base v_x error in the hold window, hand contact, and the controller's replan times.
 ///
 /// Touchdowns are debounced so that they mean the same in every engine (MuJoCo's soft contact

@@ -57,8 +57,8 @@ struct Scenario {
   std::vector<CommandKeyframe> commands;  ///< sorted by time, at least one
   std::vector<Push> pushes;
   Environment environment = Environment::flat_ground();  ///< what the simulator has
-  /// What the MPC's contact model knows (§10.4): never the terrain bumps; a wall, if any, as
-  /// given here.
+  /// What the MPC's contact model knows (docs/method/hlip.md#contact-model-inside-the-mpc): never
+  /// the terrain bumps; a wall, if any, as given here.
   Environment controller_environment = Environment::flat_ground();
   double link_mass_scale = 1.0;       ///< every body's mass and inertia times this
   /// Per-body factors eps_b on the simulator's masses (entry b for body b; entry 0, the world,
@@ -155,7 +155,8 @@ struct Scenario {
   }
 };
 
-/// The model with every body's mass and rotational inertia scaled (link-mass error, §13.5).
+/// The model with every body's mass and rotational inertia scaled (link-mass error,
+/// docs/experiments.md#link-mass-error).
 inline Model scale_link_masses(const Model& model, double scale) {
   Model out = model;
   for (int b = 1; b < out.nbodies; ++b) {
@@ -165,7 +166,7 @@ inline Model scale_link_masses(const Model& model, double scale) {
   return out;
 }
 
-/// The model with independent per-body mass errors (paper §IV-C, link-mass error): for body b,
+/// The model with independent per-body mass errors (paper Sec. IV-F, Eq. (20)): for body b,
 /// m_b <- max(m_b factors[b], min_mass) and the rotational inertia scaled by the same ratio, so
 /// the COM stays where it is. factors has one entry per body (entry 0 unused); empty: unchanged.
 /// Throws ConfigError on a size mismatch.
@@ -195,8 +196,8 @@ std::vector<double> draw_link_mass_factors(int nbodies, double sigma, Rng& rng) 
   return factors;
 }
 
-/// The paper's rough terrain (§IV-C): 50 spheres with centres x ~ U[1, 2] m, y ~ U[-0.5, 0.5] m,
-/// z = -0.1 m and radii ~ U[0.10, 0.15] m, so they stand 0-5 cm proud of the floor.
+/// The paper's rough terrain (paper Sec. IV-F; docs/experiments.md#rough-terrain): 50 spheres
+/// with centres x ~ U[1, 2] m, y ~ U[-0.5, 0.5] m, z = -0.1 m and radii ~ U[0.10, 0.15] m, so they stand 0-5 cm proud of the floor.
 template <typename Rng>
 void add_terrain_spheres(Environment& environment, Rng& rng, int count = 50) {
   std::uniform_real_distribution<double> x(1.0, 2.0), y(-0.5, 0.5), radius(0.10, 0.15);
@@ -293,8 +294,9 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
     std::mt19937 terrain_rng(seed);
     add_terrain_spheres(s.environment, terrain_rng);
   } else if (name == "wall") {
-    // §13.8: 1.0 (x) x 0.1 (y) x 0.7 (z) m box centred at (0, 0.5, 0.35), friction 0.7; in the
-    // MPC's model 0.2 m thick, so its inner face is 5 cm closer (0.40 m instead of 0.45 m)
+    // docs/experiments.md#protocol-wall-bracing: 1.0 (x) x 0.1 (y) x 0.7 (z) m box centred at
+    // (0, 0.5, 0.35) (the paper's friction 0.7; the simulator has one friction coefficient); in
+    // the MPC's model 0.2 m thick, so its inner face is 5 cm closer (0.40 m instead of 0.45 m)
     s.duration = 5.0;
     s.commands = {keyframe(0.0, 0.0)};
     s.pushes = {Push{2.0 + push_offset(phase_rng), 0.1, Eigen::Vector3d(0.0, 85.0, 0.0)}};

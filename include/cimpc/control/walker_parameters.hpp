@@ -31,7 +31,7 @@ inline ControllerKind parse_controller(const std::string& name) {
   throw ConfigError("unknown controller '" + excerpt(name) + "' (expected hlip, proposed or mpc)");
 }
 
-/// The CI-MPC set-up (docs/walker.md#controllers; weights of the paper's Table III).
+/// The CI-MPC set-up (docs/method/hlip.md#mpc-set-up; weights of the paper's Table III).
 struct MpcParameters {
   int num_steps = 25;            ///< N (the paper table's value; its code has 20)
   double time_step = 0.05;       ///< [s]
@@ -128,7 +128,8 @@ struct WalkerParameters {
     p.kd.legs = {10, 10, 10, 10, 1, 1};
     p.kp.arms = {100};
     p.kd.arms = {5};
-    // the HLIP-only baseline re-plans every simulator step over 3 knots 5 ms apart (§12)
+    // the HLIP-only baseline re-plans every simulator step over 3 knots 5 ms apart
+    // (docs/method/hlip.md#hlip-only)
     p.reference.options.num_intervals = 2;
     p.reference.options.dt = 0.005;
     p.reference.options.alpha_override = 1.0;

@@ -200,7 +200,8 @@ inline void read_hlip(const YamlMap& m, control::WalkerParameters& p) {
   constexpr double kDeg = std::numbers::pi / 180.0;
   h.hlip.t_ssp = ranged(m, "t_ssp", h.hlip.t_ssp, {0.05, 2.0});
   p.gait.t_ssp = h.hlip.t_ssp;  // one step duration for the clock and the planner
-  // §4.2: the clock reads the previous tick's time (as coded) or the current one
+  // the clock reads the previous tick's time (as coded) or the current one
+  // (docs/method/hlip.md#phase)
   p.gait.lagged_phase = m.get<bool>("lagged_phase", p.gait.lagged_phase);
   h.hlip.gravity = ranged(m, "gravity", h.hlip.gravity, {0, 100, true});
   h.swing.apex_height = ranged(m, "z_apex", h.swing.apex_height, {0, 0.5});

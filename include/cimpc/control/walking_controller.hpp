@@ -25,7 +25,7 @@ inline double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0,
 }  // namespace internal
 
 /// The HLIP side both controllers share: feet and COM from the measured state, the gait clock,
-/// the heading hold and the whole-body reference (docs/walker.md#controllers; paper §III). The clock and
+/// the heading hold and the whole-body reference (docs/walker.md#controllers; paper Sec. III). The clock and
 /// the previous leg angles carry over between calls, so call it once per controller tick.
 class HlipReferencePlanner {
  public:

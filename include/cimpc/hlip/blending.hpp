@@ -8,8 +8,8 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/common.hpp"
 
-/// Blending of the HLIP and standing references (paper eq. ref_combo/activation,
-/// hlip-reference §9): x_ref = alpha x_H + (1 - alpha) x_S with
+/// Blending of the HLIP and standing references (paper Sec. III-C, Eqs. (14)-(17);
+/// docs/method/hlip.md#reference-blending): x_ref = alpha x_H + (1 - alpha) x_S with
 ///   alpha(phi) = 1/2 tanh(rho1 (phi - rho2)) + 1/2,   phi = c^T P c.
 /// Two definitions of phi:
 ///  - paper: c = (v_x,d, v_y,d, omega_z,d, z_0,d, v_b,x, v_b,y),
@@ -26,22 +26,22 @@ enum class BlendPhiMode {
   kPaper,    ///< z0 term with z0_min, no clip, as the paper writes it
 };
 
-/// Blend settings. Defaults: paper-config.yaml blending and HLIP blocks, paper Table II. The
+/// Blend settings. Defaults: the paper's values (paper Table II, examples/achilles/paper.yaml). The
 /// command terms of P are normalized by the HLIP's CommandLimits (vx_max, vy_max, wz_max, and
 /// z0_min in paper mode), passed to blend_phi: one source for both.
 template <typename Scalar>
 struct BlendParametersTpl {
-  Scalar rho1 = Scalar(5.0);  ///< [-] steepness (blending.a)
-  Scalar rho2 = Scalar(0.5);  ///< [-] transition point (blending.p)
+  Scalar rho1 = Scalar(5.0);  ///< [-] steepness (hlip.blend_rho1)
+  Scalar rho2 = Scalar(0.5);  ///< [-] transition point (hlip.blend_rho2)
   BlendPhiMode mode = BlendPhiMode::kAsCoded;
-  Scalar vx_base_threshold = Scalar(0.5);               ///< [m/s] HLIP.vx_base_threshold
-  Scalar vy_base_threshold = Scalar(0.4);               ///< [m/s] HLIP.vy_base_threshold
+  Scalar vx_base_threshold = Scalar(0.5);               ///< [m/s] hlip.vx_base_threshold
+  Scalar vy_base_threshold = Scalar(0.4);               ///< [m/s] hlip.vy_base_threshold
   Scalar wz_base_threshold = Scalar(20.0 * std::numbers::pi / 180.0);  ///< [rad/s] as coded only
   Scalar phi_max = Scalar(2.0);                         ///< [-] clip of phi, as coded only
 };
 using BlendParameters = BlendParametersTpl<double>;
 
-/// alpha(phi) = 1/2 tanh(rho1 (phi - rho2)) + 1/2, in (0, 1) (paper eq. activation).
+/// alpha(phi) = 1/2 tanh(rho1 (phi - rho2)) + 1/2, in (0, 1) (paper Eq. (15)).
 template <typename Scalar>
 Scalar blend_alpha(const Scalar& phi, const Scalar& rho1, const Scalar& rho2) {
   using std::tanh;

@@ -11,7 +11,7 @@
 
 /// Small shared pieces of the HLIP module: 2-vectors for planar HLIP states, the foot enum,
 /// finiteness checks, and the few rotation helpers the reference generator needs.
-/// Quaternions here are 4-vectors stored (w, x, y, z), the cimpc q layout (style.md §7).
+/// Quaternions here are 4-vectors stored (w, x, y, z), as in cimpc's q (base quaternion first).
 namespace cimpc::hlip {
 
 template <typename Scalar>
@@ -30,15 +30,15 @@ constexpr Foot other_foot(Foot foot) { return foot == Foot::kLeft ? Foot::kRight
 /// "left" or "right", for messages.
 inline const char* foot_name(Foot foot) { return foot == Foot::kLeft ? "left" : "right"; }
 
-/// Command bounds (paper-config.yaml HLIP block). Commands outside are clipped
+/// Command bounds (paper Table II; walker.yaml hlip). Commands outside are clipped
 /// and reported (clip_command); the blend normalizes its command terms by the same bounds.
 template <typename Scalar>
 struct CommandLimitsTpl {
-  Scalar vx_max = Scalar(0.7);                 ///< [m/s] |v_x,d| (HLIP.vx_max)
-  Scalar vy_max = Scalar(0.3);                 ///< [m/s] |v_y,d| (HLIP.vy_max)
-  Scalar wz_max = Scalar(35.0 * std::numbers::pi / 180.0); ///< [rad/s] |omega_z,d|, 35 deg/s (HLIP.wz_max)
-  Scalar z0_min = Scalar(0.45);                ///< [m] HLIP.z_com_lower
-  /// [m] HLIP.z_com_upper. The scripted experiments command 0.63, which the code did not clip:
+  Scalar vx_max = Scalar(0.7);                 ///< [m/s] |v_x,d| (hlip.vx_max)
+  Scalar vy_max = Scalar(0.3);                 ///< [m/s] |v_y,d| (hlip.vy_max)
+  Scalar wz_max = Scalar(35.0 * std::numbers::pi / 180.0); ///< [rad/s] |omega_z,d|, 35 deg/s (hlip.wz_max_deg)
+  Scalar z0_min = Scalar(0.45);                ///< [m] hlip.z_com_lower
+  /// [m] hlip.z_com_upper. The paper's scripted runs command 0.63, which its code did not clip:
   /// raise this bound to reproduce them.
   Scalar z0_max = Scalar(0.62);
 };
@@ -144,7 +144,7 @@ Matrix3<Scalar> quaternion_to_rotation(const Quaternion4<Scalar>& q) {
 }
 
 /// Rotation vector (angle * axis) of a unit quaternion, angle = 2 atan2(|vec|, w); zero when
-/// |vec| < 1e-6, as in hlip-reference §6.3.
+/// |vec| < 1e-6 (docs/method/hlip.md#assembling-the-configuration-and-velocities).
 template <typename Scalar>
 Vector3<Scalar> quaternion_log(const Quaternion4<Scalar>& q) {
   using std::atan2;

@@ -9,7 +9,7 @@
 #include "cimpc/hlip/common.hpp"
 #include "cimpc/hlip/hlip.hpp"
 
-/// HLIP foot-placement feedback (hlip-reference §3.5-§3.6):
+/// HLIP foot-placement feedback (docs/method/hlip.md#foot-placement-feedback):
 ///   u = u_nom + K_p (p-_R - p-_H) + K_d (v-_R - v-_H),
 /// then a symmetric clip |u| <= u_max. x-_R is the predicted pre-impact state of the robot,
 /// x-_H the desired one on the orbit.
@@ -38,7 +38,7 @@ struct LqrWeightsTpl {
 };
 using LqrWeights = LqrWeightsTpl<double>;
 
-/// Symmetric step-length limits (HLIP.ux_max, HLIP.uy_max of paper-config.yaml, §3.6).
+/// Symmetric step-length limits (walker.yaml hlip.ux_max, uy_max; docs/method/hlip.md#step-limits).
 template <typename Scalar>
 struct StepLimitsTpl {
   Scalar ux_max = Scalar(0.6);  ///< [m] |u_x| bound, sagittal
@@ -65,14 +65,14 @@ ClippedTpl<Scalar> clip_symmetric(const Scalar& x, const Scalar& bound) {
   return out;
 }
 
-/// Deadbeat gains K_p = 1, K_d = T_DSP + coth(lambda T_SSP)/lambda (§3.5). The closed-loop
+/// Deadbeat gains K_p = 1, K_d = T_DSP + coth(lambda T_SSP)/lambda. The closed-loop
 /// error map e_{k+1} = e^{A T_SSP}([[1, T_DSP], [0, 1]] - [1, 0]^T K) e_k is nilpotent.
 template <typename Scalar>
 FeedbackGainsTpl<Scalar> deadbeat_gains(const HlipConstantsTpl<Scalar>& c) {
   return FeedbackGainsTpl<Scalar>{c.kp, c.kd};
 }
 
-/// Closed-loop S2S error map e_{k+1} = M e_k for gains K (§3.5). Square zero for deadbeat.
+/// Closed-loop S2S error map e_{k+1} = M e_k for gains K. Square zero for deadbeat.
 template <typename Scalar>
 Matrix2<Scalar> s2s_error_map(const HlipConstantsTpl<Scalar>& c,
                               const FeedbackGainsTpl<Scalar>& gains) {
@@ -129,7 +129,7 @@ FeedbackGainsTpl<Scalar> feedback_gains(FootPlacementGain kind, const HlipConsta
   return kind == FootPlacementGain::kLqr ? lqr_gains(c, weights) : deadbeat_gains(c);
 }
 
-/// Foot-placement law u = u_nom + K_p (p-_R - p-_H) + K_d (v-_R - v-_H), before clipping (§3.5).
+/// Foot-placement law u = u_nom + K_p (p-_R - p-_H) + K_d (v-_R - v-_H), before clipping.
 /// @param x_pre_robot predicted pre-impact state of the robot (p, v)
 /// @param x_pre_desired desired pre-impact state on the orbit (p, v)
 template <typename Scalar>

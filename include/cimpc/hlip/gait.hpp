@@ -10,14 +10,14 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/common.hpp"
 
-/// Clock-driven gait (hlip-reference §4.1-§4.3): a step counter n, the stance foot of each step,
-/// the phase inside the step, and the partition of the MPC horizon knots into steps.
+/// Clock-driven gait (docs/method/hlip.md#gait-clock): a step counter n, the stance foot of each
+/// step, the phase inside the step, and the partition of the MPC horizon knots into steps.
 /// The clock is kept apart from the reference generator, so the generator is a pure function
 /// of (clock, measured state, command).
 namespace cimpc::hlip {
 
 /// Stance foot of step n: even n has the right foot on the ground and the left one swinging,
-/// so the first step after start is a left step (§4.1).
+/// so the first step after start is a left step.
 constexpr Foot stance_foot_of_step(int step) { return step % 2 == 0 ? Foot::kRight : Foot::kLeft; }
 
 /// Swing foot of step n.
@@ -26,9 +26,10 @@ constexpr Foot swing_foot_of_step(int step) { return other_foot(stance_foot_of_s
 /// Settings of the gait clock.
 template <typename Scalar>
 struct GaitParametersTpl {
-  Scalar t_ssp = Scalar(0.35);  ///< [s] step duration T_SSP (HLIP.T_SSP); T_DSP = 0
-  /// As coded (§4.2): phase and switch test use the time stored at the previous tick, so the
-  /// phase lags one controller period. false uses the current time: t_ph = t - t0 - n T_SSP.
+  Scalar t_ssp = Scalar(0.35);  ///< [s] step duration T_SSP (hlip.t_ssp); T_DSP = 0
+  /// As coded (docs/method/hlip.md#phase): the phase reads the previous tick's time and the
+  /// switch test the previous tick's phase, so the phase lags one controller period. false
+  /// uses the current time: t_ph = t - t0 - n T_SSP.
   bool lagged_phase = true;
   /// [s] slack of the switch test phase >= T_SSP, against float drift of the tick times.
   Scalar switch_tolerance = Scalar(1e-9);
@@ -43,7 +44,7 @@ struct FootPoseTpl {
 };
 using FootPose = FootPoseTpl<double>;
 
-/// State of the gait clock: n, p_st, p_sw0, psi_st and t_ph of §15.
+/// State of the gait clock: n, stance foot, p_st, p_sw0, psi_st and t_ph.
 template <typename Scalar>
 struct GaitClockTpl {
   int step = -1;                                             ///< step counter n; -1 before start
@@ -60,7 +61,8 @@ struct GaitClockTpl {
 };
 using GaitClock = GaitClockTpl<double>;
 
-/// Advances the gait clock to time t (one controller tick, §4.1-§4.2).
+/// Advances the gait clock to time t (one controller tick,
+/// docs/method/hlip.md#step-counter-and-stance).
 /// On the first tick and whenever the phase has reached T_SSP, n is incremented and the new
 /// stance foot's position and yaw and the new swing foot's position are latched from the
 /// measured feet. With params.lagged_phase (as coded) the switch test reads the previous
@@ -91,7 +93,7 @@ GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Sc
     throw Error("hlip: gait clock time runs backwards");
   }
 
-  // switch test: first tick, or the phase has reached T_SSP (§4.1)
+  // switch test: first tick, or the phase has reached T_SSP
   const Scalar t_clock = params.lagged_phase ? next.t_stored : t;
   const Scalar phase_test =
       params.lagged_phase ? next.phase_stored
@@ -109,7 +111,7 @@ GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Sc
     next.yaw_stance = stance.yaw;
   }
 
-  // phase t_ph = t - t0 - n T_SSP, with the previous tick's time when lagged (§4.2). A switch
+  // phase t_ph = t - t0 - n T_SSP, with the previous tick's time when lagged. A switch
   // accepted within switch_tolerance of T_SSP would leave t_ph a rounding error below 0 (e.g.
   // 1.4 - 4 * 0.35 < 0 in doubles), which the horizon partition rejects: the step has just begun
   using std::max;
@@ -128,7 +130,8 @@ struct HorizonStepTpl {
 };
 using HorizonStep = HorizonStepTpl<double>;
 
-/// Partition of knots k = 0..N at phase t_ph + k dt into steps (§4.3). A running phase tau
+/// Partition of knots k = 0..N at phase t_ph + k dt into steps
+/// (docs/method/hlip.md#partition-of-the-horizon-into-steps). A running phase tau
 /// starts at t_ph; after each knot, tau += dt if tau + dt < T_SSP (compared after rounding to
 /// 1e-5 s), else a new step starts with tau += dt - T_SSP. T_SSP itself is never a knot phase.
 /// @param phase0 phase of knot 0 [s] (may exceed T_SSP in the lagged case)

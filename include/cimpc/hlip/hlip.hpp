@@ -7,7 +7,8 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/common.hpp"
 
-/// Planar Hybrid Linear Inverted Pendulum (Xiong & Ames; hlip-reference §3.1-§3.4).
+/// Planar Hybrid Linear Inverted Pendulum (Xiong & Ames; paper Sec. II-B;
+/// docs/method/hlip.md#the-hlip-model).
 ///
 /// State x = (p, v): horizontal COM position relative to the stance foot and its velocity.
 /// Single support: p' = v, v' = lambda^2 p with lambda = sqrt(g / z0), so
@@ -16,16 +17,17 @@
 ///   x-_{k+1} = e^{A T_SSP} ([[1, T_DSP], [0, 1]] x-_k - [u_k, 0]^T).
 namespace cimpc::hlip {
 
-/// Timing and gravity of the planar HLIP. Defaults are paper-config.yaml (HLIP block).
+/// Timing and gravity of the planar HLIP. Defaults: the paper's values (paper Table I).
 template <typename Scalar>
 struct HlipParametersTpl {
-  Scalar t_ssp = Scalar(0.35);    ///< [s] single-support duration T_SSP (HLIP.T_SSP)
-  Scalar t_dsp = Scalar(0);       ///< [s] double-support duration T_DSP; 0 as coded (§3.2)
+  Scalar t_ssp = Scalar(0.35);    ///< [s] single-support duration T_SSP (walker.yaml hlip.t_ssp)
+  Scalar t_dsp = Scalar(0);       ///< [s] double-support duration T_DSP; 0 as coded
   Scalar gravity = Scalar(9.81);  ///< [m/s^2] magnitude of gravity
 };
 using HlipParameters = HlipParametersTpl<double>;
 
-/// Everything that depends on the commanded height z0; recompute it whenever z0 changes (§15).
+/// Everything that depends on the commanded height z0; recompute it whenever z0 changes
+/// (docs/method/hlip.md#single-support).
 template <typename Scalar>
 struct HlipConstantsTpl {
   Scalar z0 = Scalar(0);      ///< [m] pendulum height
@@ -33,14 +35,14 @@ struct HlipConstantsTpl {
   Scalar t_ssp = Scalar(0);   ///< [s] single-support duration
   Scalar t_dsp = Scalar(0);   ///< [s] double-support duration
   Scalar period = Scalar(0);  ///< [s] step period T = T_SSP + T_DSP
-  Scalar sigma1 = Scalar(0);  ///< [1/s] P1 orbital slope lambda coth(lambda T_SSP / 2) (§3.3)
-  Scalar sigma2 = Scalar(0);  ///< [1/s] P2 orbital slope lambda tanh(lambda T_SSP / 2) (§3.4)
-  Scalar kp = Scalar(0);      ///< [-] deadbeat position gain, 1 (§3.5)
+  Scalar sigma1 = Scalar(0);  ///< [1/s] P1 orbital slope lambda coth(lambda T_SSP / 2)
+  Scalar sigma2 = Scalar(0);  ///< [1/s] P2 orbital slope lambda tanh(lambda T_SSP / 2)
+  Scalar kp = Scalar(0);      ///< [-] deadbeat position gain, 1
   Scalar kd = Scalar(0);      ///< [s] deadbeat velocity gain T_DSP + coth(lambda T_SSP) / lambda
 };
 using HlipConstants = HlipConstantsTpl<double>;
 
-/// lambda, the orbital slopes and the deadbeat gains for height z0 (§3.1, §3.3-§3.5).
+/// lambda, the orbital slopes and the deadbeat gains for height z0 (docs/method/hlip.md#the-hlip-model).
 /// @param z0 pendulum height [m], > 0
 /// @throws NumericalError if z0 is not finite, ConfigError if z0 <= 0 or the timing is invalid
 template <typename Scalar>
@@ -66,13 +68,13 @@ HlipConstantsTpl<Scalar> compute_hlip_constants(const Scalar& z0,
   const Scalar half = c.lambda * params.t_ssp / Scalar(2);
   c.sigma1 = c.lambda / tanh(half);
   c.sigma2 = c.lambda * tanh(half);
-  // deadbeat gains make the S2S error map nilpotent (§3.5)
+  // deadbeat gains make the S2S error map nilpotent (docs/method/hlip.md#foot-placement-feedback)
   c.kp = Scalar(1);
   c.kd = params.t_dsp + Scalar(1) / (c.lambda * tanh(c.lambda * params.t_ssp));
   return c;
 }
 
-/// Closed-form single-support flow matrix e^{A tau} (§3.1). tau may be negative.
+/// Closed-form single-support flow matrix e^{A tau}. tau may be negative.
 template <typename Scalar>
 Matrix2<Scalar> ssp_flow_matrix(const Scalar& lambda, const Scalar& tau) {
   using std::cosh;
@@ -84,14 +86,14 @@ Matrix2<Scalar> ssp_flow_matrix(const Scalar& lambda, const Scalar& tau) {
   return E;
 }
 
-/// Single-support flow: x(tau) = e^{A tau} x0 (§3.1).
+/// Single-support flow: x(tau) = e^{A tau} x0.
 /// @param x0 (p, v) relative to the stance foot
 template <typename Scalar>
 Vector2<Scalar> ssp_flow(const Vector2<Scalar>& x0, const Scalar& lambda, const Scalar& tau) {
   return ssp_flow_matrix(lambda, tau) * x0;
 }
 
-/// Step-to-step map between consecutive pre-impact states (§3.2):
+/// Step-to-step map between consecutive pre-impact states (docs/method/hlip.md#step-to-step-map):
 ///   x-_{k+1} = e^{A T_SSP} ([[1, T_DSP], [0, 1]] x-_k - [u, 0]^T).
 /// @param x_pre pre-impact state (p, v) relative to the current stance foot
 /// @param u step length: new stance foot minus old stance foot [m]
@@ -102,7 +104,8 @@ Vector2<Scalar> step_to_step(const Vector2<Scalar>& x_pre, const Scalar& u,
   return ssp_flow(x_post, c.lambda, c.t_ssp);
 }
 
-/// Sagittal period-1 orbit: desired pre-impact state for speed vx_d (§3.3):
+/// Sagittal period-1 orbit: desired pre-impact state for speed vx_d
+/// (docs/method/hlip.md#sagittal-period-1-orbit):
 ///   p- = vx_d T / (2 + T_DSP sigma1), v- = sigma1 p-.
 template <typename Scalar>
 Vector2<Scalar> p1_orbit_pre_impact(const Scalar& vx_d, const HlipConstantsTpl<Scalar>& c) {
@@ -110,14 +113,14 @@ Vector2<Scalar> p1_orbit_pre_impact(const Scalar& vx_d, const HlipConstantsTpl<S
   return Vector2<Scalar>(p, c.sigma1 * p);
 }
 
-/// Nominal P1 step length u_nom = vx_d T (§3.3).
+/// Nominal P1 step length u_nom = vx_d T.
 template <typename Scalar>
 Scalar p1_nominal_step(const Scalar& vx_d, const HlipConstantsTpl<Scalar>& c) {
   return vx_d * c.period;
 }
 
 /// Lateral P2 velocity offset d2 = lambda^2 sech^2(lambda T_SSP / 2) T vy_d /
-/// (lambda^2 T_DSP + 2 sigma2) (§3.4).
+/// (lambda^2 T_DSP + 2 sigma2) (docs/method/hlip.md#lateral-period-2-orbit-and-step-width).
 template <typename Scalar>
 Scalar p2_velocity_offset(const Scalar& vy_d, const HlipConstantsTpl<Scalar>& c) {
   using std::cosh;
@@ -127,7 +130,7 @@ Scalar p2_velocity_offset(const Scalar& vy_d, const HlipConstantsTpl<Scalar>& c)
 }
 
 /// Lateral P2 step u* of the foot that swings: +b + vy_d T for the left foot, -b + vy_d T for
-/// the right one, b = hip bias (§3.4). u_L + u_R = 2 vy_d T gives the mean speed vy_d.
+/// the right one, b = hip bias. u_L + u_R = 2 vy_d T gives the mean speed vy_d.
 template <typename Scalar>
 Scalar p2_nominal_step(Foot swing_foot, const Scalar& vy_d, const Scalar& hip_bias,
                        const HlipConstantsTpl<Scalar>& c) {
@@ -135,7 +138,7 @@ Scalar p2_nominal_step(Foot swing_foot, const Scalar& vy_d, const Scalar& hip_bi
   return sign * hip_bias + vy_d * c.period;
 }
 
-/// Lateral P2 orbit: desired pre-impact state before the step u* (§3.4):
+/// Lateral P2 orbit: desired pre-impact state before the step u*:
 ///   p- = (u* - T_DSP d2) / (2 + T_DSP sigma2), v- = sigma2 p- + d2.
 template <typename Scalar>
 Vector2<Scalar> p2_orbit_pre_impact(const Scalar& u_star, const Scalar& vy_d,

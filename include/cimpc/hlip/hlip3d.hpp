@@ -14,23 +14,23 @@
 #include "cimpc/hlip/hlip.hpp"
 #include "cimpc/hlip/swing_trajectory.hpp"
 
-/// 3D HLIP as two orthogonal planar HLIPs (hlip-reference §3.7, §4.4): a sagittal P1 orbit in x
-/// and a lateral P2 orbit in y, both with the same z0 and T_SSP, in the stance-yaw frame (origin
-/// at the stance foot, axes the world's rotated by psi_st). The yaw-rate command is not used by
-/// the HLIP (§3.7); the base reference turns instead (§7).
+/// 3D HLIP as two orthogonal planar HLIPs (docs/method/hlip.md#3d-composition-and-frames): a
+/// sagittal P1 orbit in x and a lateral P2 orbit in y, both with the same z0 and T_SSP, in the
+/// stance-yaw frame (origin at the stance foot, axes the world's rotated by psi_st). As coded the
+/// HLIP does not use the yaw-rate command; the base reference turns instead.
 ///
 /// plan_horizon() returns the hybrid solution chi(x0) = (Lambda, I, C) of the paper over the MPC
 /// horizon as data: per step its knots and phases (I), stance and swing feet, the chosen step and
 /// the continuous LIP states at its knots (C).
 namespace cimpc::hlip {
 
-/// User command c_d = (v_x,d, v_y,d, omega_z,d, z_0,d) (paper eq. vel_commands).
+/// User command c_d = (v_x,d, v_y,d, omega_z,d, z_0,d) (paper Eq. (10)).
 template <typename Scalar>
 struct HlipCommandTpl {
   Scalar vx = Scalar(0);     ///< [m/s] forward velocity (stance-yaw frame)
   Scalar vy = Scalar(0);     ///< [m/s] lateral velocity (stance-yaw frame)
   Scalar wz = Scalar(0);     ///< [rad/s] yaw rate (base reference only)
-  Scalar z0 = Scalar(0.62);  ///< [m] COM-point height above the stance ankle (HLIP.z_com_upper)
+  Scalar z0 = Scalar(0.62);  ///< [m] COM-point height above the stance ankle (hlip.z_com_upper)
 };
 using HlipCommand = HlipCommandTpl<double>;
 
@@ -77,7 +77,7 @@ CommandReportTpl<Scalar> clip_command(const HlipCommandTpl<Scalar>& command,
   return report;
 }
 
-/// Settings of the 3D HLIP planner. Defaults: paper-config.yaml HLIP block.
+/// Settings of the 3D HLIP planner. Defaults: the paper's values (examples/achilles/paper.yaml).
 template <typename Scalar>
 struct Hlip3dParametersTpl {
   HlipParametersTpl<Scalar> hlip;        ///< T_SSP = 0.35 s, T_DSP = 0, g
@@ -87,8 +87,8 @@ struct Hlip3dParametersTpl {
   Scalar hip_bias = Scalar(0.3);         ///< [m] b, nominal foot-to-foot lateral distance
   FootPlacementGain gain = FootPlacementGain::kDeadbeat;  ///< as coded
   LqrWeightsTpl<Scalar> lqr;             ///< used only with gain == kLqr
-  /// Extension (off = as coded, §4.3: "the HLIP never plans a turn"): plan the yaw-rate
-  /// command into the footholds. Step j of the horizon lives in a frame of yaw
+  /// Extension (off = as coded: the HLIP never plans a turn,
+  /// docs/method/hlip.md#3d-composition-and-frames): plan the yaw-rate command into the footholds. Step j of the horizon lives in a frame of yaw
   /// psi_j = psi_st + w_z j T_SSP, the LIP state is rotated into it at each reset, and the
   /// knots carry the heading psi(t) = psi_st + w_z (phase + t) for the torso and feet.
   bool plan_turns = false;
@@ -112,7 +112,7 @@ Hlip3dStateTpl<Scalar> ssp_flow(const Hlip3dStateTpl<Scalar>& x, const Scalar& l
   return Hlip3dStateTpl<Scalar>{E * x.sagittal, E * x.lateral};
 }
 
-/// The step taken at the end of one SSP: prediction, target, law and clip (§4.4 step 2.2-2.4).
+/// The step taken at the end of one SSP: prediction, target, law and clip.
 template <typename Scalar>
 struct StepDecisionTpl {
   Hlip3dStateTpl<Scalar> predicted_pre_impact;  ///< x-_R = e^{A (T_SSP - tau_first)} x_first
@@ -125,7 +125,8 @@ struct StepDecisionTpl {
 };
 using StepDecision = StepDecisionTpl<double>;
 
-/// Step decision for the SSP whose first knot has state x_first at phase tau_first (§4.4).
+/// Step decision for the SSP whose first knot has state x_first at phase tau_first
+/// (docs/method/hlip.md#lip-propagation-across-the-horizon).
 /// @param swing foot that swings in this SSP (picks u_L or u_R of the P2 orbit)
 /// @param command clipped command; c and gains for its z0
 template <typename Scalar>
@@ -142,7 +143,7 @@ StepDecisionTpl<Scalar> decide_step(const Hlip3dStateTpl<Scalar>& x_first, const
   out.desired_pre_impact.sagittal = p1_orbit_pre_impact(command.vx, c);
   out.desired_pre_impact.lateral = p2_orbit_pre_impact(u_star, command.vy, c);
   out.u_nominal = Vector2<Scalar>(p1_nominal_step(command.vx, c), u_star);
-  // feedback law, then the symmetric clip (§3.5-§3.6)
+  // feedback law, then the symmetric clip
   const Scalar ux = foot_placement(out.u_nominal(0), out.predicted_pre_impact.sagittal,
                                    out.desired_pre_impact.sagittal, gains);
   const Scalar uy = foot_placement(out.u_nominal(1), out.predicted_pre_impact.lateral,
@@ -181,7 +182,7 @@ struct KnotPlanTpl {
   Vector3<Scalar> p_stance_W = Vector3<Scalar>::Zero();  ///< [m] stance foot point
   Vector3<Scalar> p_swing_W = Vector3<Scalar>::Zero();   ///< [m] swing foot on its Bezier curve
   Vector3<Scalar> v_swing_W = Vector3<Scalar>::Zero();   ///< [m/s] swing foot velocity
-  /// [m] COM point: stance + R_z(psi)(p_x, p_y, 0) + (0, 0, z0) (§6.1)
+  /// [m] COM point: stance + R_z(psi)(p_x, p_y, 0) + (0, 0, z0) (docs/method/hlip.md#task-space-targets)
   Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();
   Vector3<Scalar> v_com_W = Vector3<Scalar>::Zero();    ///< [m/s] R_z(psi)(v_x, v_y, 0)
   /// [rad] headings at this knot: torso psi(t), stance foot psi_j, swing foot moving from
@@ -213,14 +214,15 @@ struct HybridSolutionTpl {
 };
 using HybridSolution = HybridSolutionTpl<double>;
 
-/// Closed-loop LIP prediction across the horizon (§4.4).
+/// Closed-loop LIP prediction across the horizon
+/// (docs/method/hlip.md#lip-propagation-across-the-horizon).
 /// 1. x0: COM minus the stance foot, rotated by R_z(psi_st)^T, at phase t_ph;
 /// 2. per step: flow to every knot; predict the pre-impact state; orbit targets; law; clip;
 ///    foot bookkeeping (step 0 swings from the measured lift-off point, later steps from the
 ///    previous stance; every stance and target point has z = z_off); reset p+ = p-_R - u,
 ///    v+ = v-_R and flow to the next step's first phase.
 /// @param clock started gait clock (its phase, stance foot, p_st, p_sw0 and psi_st are used)
-/// @param p_com_W, v_com_W measured whole-body COM position and velocity in W (§4.4 uses the
+/// @param p_com_W, v_com_W measured whole-body COM position and velocity in W (the prediction uses the
 ///        true COM, not static_com)
 /// @param num_intervals N (N + 1 knots), dt knot spacing [s]
 /// @throws NumericalError on non-finite input, ConfigError for T_DSP != 0 or bad settings,
@@ -246,7 +248,7 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
   HybridSolutionTpl<Scalar> out;
   out.command = clip_command(command, params.command_limits);
   const HlipCommandTpl<Scalar>& cmd = out.command.command;
-  // lambda, orbits and gains are recomputed from the commanded height every tick (§15)
+  // lambda, orbits and gains are recomputed from the commanded height every tick
   out.constants = compute_hlip_constants(cmd.z0, params.hlip);
   const HlipConstantsTpl<Scalar>& c = out.constants;
   out.gains = feedback_gains(params.gain, c, params.lqr);

@@ -11,7 +11,7 @@
 
 /// Closed-form kinematics of a leg with a spherical hip (yaw z, roll x, pitch y meeting at the
 /// hip centre H_s), a planar two-link chain (thigh L1, shank L2, knee parallel to hip pitch) and
-/// an ankle pitch (docs/walker.md#leg-inverse-kinematics; paper Sec. III-B).
+/// an ankle pitch (docs/method/hlip.md#closed-form-leg-ik; paper Sec. III-B).
 /// Angles are (q_y, q_r, q_p, q_k, q_a) = (hip yaw, hip roll, hip pitch, knee, ankle), the order
 /// of a leg in BipedDescription. In the torso frame T:
 ///   d = p_ankle - H_s = R_z(q_y) R_x(q_r) r,
@@ -91,7 +91,8 @@ struct LegPoseTpl {
 };
 using LegPose = LegPoseTpl<double>;
 
-/// Closed-form forward kinematics of the leg chain (the forward model of docs/walker.md#leg-inverse-kinematics).
+/// Closed-form forward kinematics of the leg chain (the forward model of
+/// docs/method/hlip.md#closed-form-leg-ik).
 template <typename Scalar>
 LegPoseTpl<Scalar> leg_forward_kinematics(const LegAnglesTpl<Scalar>& q,
                                           const LegGeometryTpl<Scalar>& geometry) {
@@ -139,7 +140,7 @@ struct LegIkResultTpl {
 };
 using LegIkResult = LegIkResultTpl<double>;
 
-/// Closed-form leg inverse kinematics (docs/walker.md#leg-inverse-kinematics).
+/// Closed-form leg inverse kinematics (docs/method/hlip.md#closed-form-leg-ik).
 /// Given d = p_ankle - H_s and the desired foot x axis x_hat (torso frame):
 ///  1. a = normalize(x_hat x d), flipped if a_y < 0 (the common pitch axis);
 ///  2. q_r = asin(a_z), q_y = atan2(-a_x, a_y);

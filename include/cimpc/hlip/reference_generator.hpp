@@ -19,14 +19,14 @@
 #include "cimpc/hlip/hlip3d.hpp"
 #include "cimpc/hlip/leg_inverse_kinematics.hpp"
 
-/// Closed-form pieces of a biped's whole-body reference (docs/walker.md#reference; paper
+/// Closed-form pieces of a biped's whole-body reference (docs/method/hlip.md; paper
 /// Sec. III-B, III-C): task-space targets per knot from the HLIP plan, leg IK, the base reference
 /// from the commands, the standing reference, the blend, and make_whole_body_reference() that
 /// chains them. The robot enters as a BodyLayout (where its legs and arms sit in q and v) and a
 /// LegGeometry, both measured from its model by control::make_biped.
 /// No multibody model is needed: the true COM is an input, the feet come from the closed-form
 /// leg kinematics. Every "as coded" behaviour of the paper's code is an option whose default is
-/// the code's.
+/// the code's (docs/method/hlip.md#as-coded-switches).
 namespace cimpc::hlip {
 
 /// Where a biped's coordinates sit, in cimpc's floating-base layout:
@@ -112,7 +112,7 @@ using LegAnglesPairTpl = std::pair<VectorX<Scalar>, VectorX<Scalar>>;
 using LegAnglesPair = LegAnglesPairTpl<double>;
 
 /// Foot-frame poses (ankle axis) of both legs in W from q, by the closed-form leg kinematics:
-/// p_WF = p_WB + R_WB (H_s + d), yaw from R_WB R_TF. Feeds the gait clock (§4.1).
+/// p_WF = p_WB + R_WB (H_s + d), yaw from R_WB R_TF, as the gait clock needs them.
 /// @param q configuration, size layout.nq; its base quaternion must be unit within quaternion_tolerance
 ///        (1e-4 by default: the paper's q0 is rounded to 4 decimals, norm 1 + 4.8e-6); the
 ///        rotation is computed from the quaternion divided by its norm
@@ -153,7 +153,8 @@ Vector3<Scalar> static_com_position(const Eigen::Ref<const VectorX<std::type_ide
              geometry.static_com_T;
 }
 
-/// Task-space targets at one knot (§6.1): the paper's output y, in the world.
+/// Task-space targets at one knot (docs/method/hlip.md#task-space-targets): the paper's output y
+/// (Eq. (11)), in the world.
 template <typename Scalar>
 struct KnotTargetsTpl {
   Vector3<Scalar> p_com_W = Vector3<Scalar>::Zero();    ///< [m] static_com point target
@@ -210,7 +211,7 @@ FootTargetTpl<Scalar> knot_foot_target(const KnotTargetsTpl<Scalar>& targets, Fo
   return out;
 }
 
-/// Leg IK of one knot for a flat foot: d = R_z(psi)^T (p_foot - p_com) + c_T - H_s (§6.1-§6.2),
+/// Leg IK of one knot for a flat foot: d = R_z(psi)^T (p_foot - p_com) + c_T - H_s,
 /// foot axis x_hat = R_z(psi_foot - psi) e_x in the torso frame (e_x, zero hip yaw, as coded
 /// when the foot heads with the torso).
 template <typename Scalar>
@@ -234,7 +235,7 @@ using LegIkSolverTpl = std::function<IkStatus(Foot side, const FootTargetTpl<Sca
                                               IkFailurePolicy policy, VectorX<Scalar>& angles)>;
 using LegIkSolver = LegIkSolverTpl<double>;
 
-/// How the base reference is propagated from the commands (§7).
+/// How the base reference is propagated from the commands (docs/method/hlip.md#base-reference).
 enum class BaseReferenceMode {
   kScripted,  ///< identity quaternion, position (x0 + vx t, y0 + vy t), world-frame commands
   kGamepad,   ///< quaternion yaw psi_st + wz t, velocity R_z(psi_st)(vx, vy)
@@ -244,25 +245,25 @@ enum class BaseReferenceMode {
   kTurning,
 };
 
-/// Base-height reference convention (§7).
+/// Base-height reference convention (docs/method/hlip.md#base-reference).
 enum class BaseHeightConvention {
   kAsCoded,         ///< z0 - c_T,z: z0 read as height above the floor
   kAnkleCorrected,  ///< z0 - c_T,z + ankle height: consistent with the leg angles
 };
 
-/// What the generator does when a knot's leg IK fails (§6.2).
+/// What the generator does when a knot's leg IK fails (docs/method/hlip.md#ik-failures).
 enum class IkFailureHandling {
   kReusePrevious,  ///< as coded: reuse the previous knot's angles (previous tick's at knot 0)
   kClamp,          ///< clamp reach and angles (IkFailurePolicy::kClamp), smoother
 };
 
-/// Arm entries of the references (§9).
+/// Arm entries of the references.
 enum class ArmReference {
   kZero,      ///< as coded: arms 0 in q and v
   kStanding,  ///< arms held at the standing configuration's values
 };
 
-/// Base angular-velocity reference (§7).
+/// Base angular-velocity reference.
 enum class BaseAngularVelocity {
   kFromIkQuaternion,  ///< as coded: finite difference of the IK quaternion (zero; no turning)
   kFromBaseReference, ///< finite difference of the base reference quaternion (w_z when turning)
@@ -271,8 +272,8 @@ enum class BaseAngularVelocity {
 /// Options of the whole-body reference; defaults are the code's (faithful) behaviour.
 template <typename Scalar>
 struct ReferenceOptionsTpl {
-  int num_intervals = 20;     ///< N (MPC.num_steps); N + 1 knots
-  Scalar dt = Scalar(0.05);   ///< [s] knot spacing (MPC.dt)
+  int num_intervals = 20;     ///< N (the paper's code; the MPC sets mpc.num_steps); N + 1 knots
+  Scalar dt = Scalar(0.05);   ///< [s] knot spacing (the MPC sets mpc.time_step)
   BaseReferenceMode base_mode = BaseReferenceMode::kScripted;
   BaseHeightConvention base_height = BaseHeightConvention::kAsCoded;
   IkFailureHandling ik_failure = IkFailureHandling::kReusePrevious;
@@ -292,7 +293,7 @@ struct ReferenceTrajectoryTpl {
 };
 using ReferenceTrajectory = ReferenceTrajectoryTpl<double>;
 
-/// Base pose and linear velocity reference at time t_i = i dt (§7).
+/// Base pose and linear velocity reference at time t_i = i dt.
 template <typename Scalar>
 struct BaseReferenceKnotTpl {
   Quaternion4<Scalar> quat = Quaternion4<Scalar>(Scalar(1), Scalar(0), Scalar(0), Scalar(0));
@@ -301,7 +302,7 @@ struct BaseReferenceKnotTpl {
 };
 using BaseReferenceKnot = BaseReferenceKnotTpl<double>;
 
-/// Base reference at t_i (§7). The height is z0 - c_T,z (as coded) or z0 - c_T,z + ankle height,
+/// Base reference at t_i (docs/method/hlip.md#base-reference). The height is z0 - c_T,z (as coded) or z0 - c_T,z + ankle height,
 /// c_T the torso-fixed COM point (LegGeometry::static_com_T).
 /// @param x0, y0 measured base position [m]; yaw_stance psi_st (gamepad and turning modes)
 /// @param phase time since the current step began [s] (turning mode)
@@ -343,7 +344,8 @@ BaseReferenceKnotTpl<Scalar> base_reference_knot(const Scalar& t_i, const Scalar
   return out;
 }
 
-/// Forward-difference velocities of a knot sequence (§6.3): v_k = (q_{k+1} - q_k)/dt for
+/// Forward-difference velocities of a knot sequence
+/// (docs/method/hlip.md#assembling-the-configuration-and-velocities): v_k = (q_{k+1} - q_k)/dt for
 /// k < N, v_N = v_{N-1}; the base angular velocity is log(q_{k+1} (x) q_k^*)/dt, which is the
 /// world-frame rate (the code's log(q_k^* (x) q_{k+1}) agrees for the yaw-only quaternions here).
 template <typename Scalar>
@@ -370,7 +372,8 @@ std::vector<VectorX<Scalar>> finite_difference_velocities(const std::vector<Vect
   return v;
 }
 
-/// Standing reference x_S (§8): q_standing's legs, arms per option, base per §7 at every knot;
+/// Standing reference x_S (docs/method/hlip.md#standing-reference): q_standing's legs, arms per
+/// option, the base reference at every knot;
 /// velocity zero except the commanded base linear velocity (and, with kFromBaseReference, the
 /// base angular velocity of the turning base quaternion).
 /// @param q_standing standing configuration, size layout.nq
@@ -425,8 +428,9 @@ struct HlipReferenceTpl {
 };
 using HlipReference = HlipReferenceTpl<double>;
 
-/// HLIP reference x_H (§6.1-§6.3, §7): targets from the plan, leg IK per knot, IK torso pose,
-/// forward-difference velocities, then the base pose and linear velocity overwritten by §7.
+/// HLIP reference x_H (docs/method/hlip.md#task-space-targets to #base-reference): targets from
+/// the plan, leg IK per knot, IK torso pose, forward-difference velocities, then the base pose
+/// and linear velocity overwritten by the base reference.
 /// @param previous_legs (left, right) angles of the previous tick's last knot, reused by
 ///        kReusePrevious when knot 0 fails; the standing legs are used when absent
 template <typename Scalar>
@@ -458,13 +462,13 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     last_right = previous_legs->second;
   }
   for (std::size_t k = 0; k < n; ++k) {
-    // task-space targets and the IK torso pose (§6.1)
+    // task-space targets and the IK torso pose
     const KnotTargetsTpl<Scalar> targets = knot_targets(plan.knots[k], geometry);
     out.targets.push_back(targets);
     q[k].template segment<4>(BodyLayout::kQuaternionQ) = targets.quat_torso;
     q[k].template segment<3>(BodyLayout::kBasePositionQ) = targets.p_torso_W;
     if (options.arms == ArmReference::kZero) zero_arms(q[k], layout);
-    // leg IK with the failure policy (§6.2): the closed form, or the solver given
+    // leg IK with the failure policy: the closed form, or the solver given
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       VectorX<Scalar>& last = side == Foot::kLeft ? last_left : last_right;
       IkStatus status;
@@ -484,10 +488,10 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     }
   }
 
-  // forward differences on the IK configuration (§6.3)
+  // forward differences on the IK configuration
   out.trajectory.v = finite_difference_velocities(q, options.dt);
 
-  // overwrite the base with the command-driven upright pose (§7)
+  // overwrite the base with the command-driven upright pose
   for (std::size_t k = 0; k < n; ++k) {
     const auto base = base_reference_knot(Scalar(k) * options.dt, x0, y0, command, plan.yaw,
                                           options, geometry, plan.knots.front().phase);
@@ -506,8 +510,9 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
 }
 
 /// x_ref = alpha x_H + (1 - alpha) x_S on the base and leg entries; every other joint (the arms)
-/// is taken from the standing reference (§9). The blended quaternion is renormalized, a no-op
-/// when both are equal, which §7 makes the case.
+/// is taken from the standing reference (docs/method/hlip.md#reference-blending). The blended
+/// quaternion is renormalized, a no-op when both are equal, which the shared base reference
+/// makes the case.
 /// @param alpha blend weight in [0, 1]
 template <typename Scalar>
 ReferenceTrajectoryTpl<Scalar> blend_references(const Scalar& alpha,
@@ -584,12 +589,13 @@ struct WholeBodyReferenceTpl {
 };
 using WholeBodyReference = WholeBodyReferenceTpl<double>;
 
-/// Whole-body reference {x_ref}_k, k = 0..N (hlip-reference §1 step 4-6): plan the HLIP horizon,
-/// build x_H (targets, leg IK, finite differences, base from the commands) and x_S, then blend
-/// with alpha(phi). A pure function of (clock, measured state, command, settings). Allocates
+/// Whole-body reference {x_ref}_k, k = 0..N (docs/method/hlip.md#one-control-tick, steps 5-7):
+/// plan the HLIP horizon, build x_H (targets, leg IK, finite differences, base from the
+/// commands) and x_S, then blend with alpha(phi). A pure function of (clock, measured state, command, settings). Allocates
 /// its outputs: call it once per controller tick, not inside solver iterations.
 /// Where state noise enters is the caller's choice: as coded, the noisy state goes here (and to
-/// the clock) while the MPC starts from the clean one (§13.6).
+/// the clock) while the MPC starts from the clean one
+/// (docs/experiments.md#state-estimation-noise).
 /// @param q_standing standing configuration, size params.layout.nq
 /// @throws DimensionError on sizes, NumericalError on non-finite input, ConfigError on settings
 template <typename Scalar>
@@ -616,7 +622,7 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   const Scalar x0 = measured.q(BodyLayout::kBasePositionQ);
   const Scalar y0 = measured.q(BodyLayout::kBasePositionQ + 1);
 
-  // HLIP plan over the horizon (§4.4) and the HLIP reference (§6-§7)
+  // HLIP plan over the horizon and the HLIP reference
   out.plan = plan_horizon(clock, measured.p_com_W, measured.v_com_W, command,
                           options.num_intervals, options.dt, params.hlip);
   const HlipCommandTpl<Scalar>& cmd = out.plan.command.command;
@@ -630,12 +636,12 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   out.ik_failures = hlip.ik_failures;
   out.ik_clamped = hlip.ik_clamped;
 
-  // standing reference (§8)
+  // standing reference
   out.standing =
       make_standing_reference(q_standing, x0, y0, cmd, out.plan.yaw, options, params.layout, params.geometry,
                               out.plan.knots.front().phase);
 
-  // blend weight from commands and measured base velocities (§9)
+  // blend weight from commands and measured base velocities
   out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(BodyLayout::kBaseLinearV),
                       measured.v(BodyLayout::kBaseLinearV + 1),
                       measured.v(BodyLayout::kBaseAngularV + 2), params.hlip.command_limits,

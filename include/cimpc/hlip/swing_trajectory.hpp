@@ -9,7 +9,8 @@
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/common.hpp"
 
-/// Swing-foot Bezier curves over the phase domain [0, T_SSP] (hlip-reference §5).
+/// Swing-foot Bezier curves over the phase domain [0, T_SSP]
+/// (docs/method/hlip.md#swing-foot-trajectory).
 /// "Order" counts control points, as the code does: order 7 is a degree-6 curve with control
 /// points (x, y): u0, u0, u0, (u0+uf)/2, uf, uf, uf and z: z_off x3, (16/5) h, z_off x3;
 /// order 5 is degree 4 with (x, y): u0, u0, (u0+uf)/2, uf, uf and z: z_off x2, (8/3) h, z_off x2.
@@ -18,12 +19,12 @@
 /// h + (44/64) z_off (order 7) or h + (10/16) z_off (order 5), as coded.
 namespace cimpc::hlip {
 
-/// Swing-foot settings (paper-config.yaml HLIP block).
+/// Swing-foot settings (walker.yaml hlip.z_apex, z_foot_offset, bezier_order); defaults: the paper's.
 template <typename Scalar>
 struct SwingParametersTpl {
   Scalar apex_height = Scalar(0.08);   ///< [m] h = z_apex, mid-swing height of the foot frame
   Scalar ground_offset = Scalar(0.0);  ///< [m] z_off = z_foot_offset, start/end height
-  int bezier_order = 7;                ///< number of control points: 5 or 7 (HLIP.bezier_order)
+  int bezier_order = 7;                ///< number of control points: 5 or 7 (hlip.bezier_order)
 };
 using SwingParameters = SwingParametersTpl<double>;
 
@@ -69,7 +70,7 @@ SwingSampleTpl<Scalar> evaluate_bezier(const BezierControlPoints<Scalar>& contro
   return out;
 }
 
-/// Control points of the swing curve from u0 to uf (§5). The z row ignores u0.z and uf.z.
+/// Control points of the swing curve from u0 to uf. The z row ignores u0.z and uf.z.
 /// @throws ConfigError if the order is not 5 or 7
 template <typename Scalar>
 BezierControlPoints<Scalar> swing_control_points(const Vector3<Scalar>& u0,
@@ -106,7 +107,7 @@ BezierControlPoints<Scalar> swing_control_points(const Vector3<Scalar>& u0,
   return control;
 }
 
-/// Swing-foot position, velocity and acceleration at a phase in [0, T_SSP] (§5). Phases
+/// Swing-foot position, velocity and acceleration at a phase in [0, T_SSP]. Phases
 /// outside the domain are clamped, as Drake's Bezier curve does.
 /// @param u0 lift-off point, uf touchdown target [m]
 /// @param phase time since the step started [s]

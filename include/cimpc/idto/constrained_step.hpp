@@ -14,9 +14,10 @@
 
 namespace cimpc::idto {
 
-/// Block-banded constraint Jacobian J = dh/dx of idto-method.md §7.1: m row blocks of nc rows,
-/// n column blocks of bs columns. Row block r (the unactuated rows of tau_r) is non-zero only in
-/// column blocks r-1, r, r+1 (knot index = column block index, q_0 included as block 0):
+/// Block-banded constraint Jacobian J = dh/dx (docs/method/idto.md#constraint-jacobian):
+/// m row blocks of nc rows, n column blocks of bs columns. Row block r (the unactuated rows of
+/// tau_r) is non-zero only in column blocks r-1, r, r+1 (knot index = column block index, q_0
+/// included as block 0):
 ///
 ///   (J x)_r = Jm(r) x_{r-1} + Jt(r) x_r + Jp(r) x_{r+1},   r = 0 .. m-1,  m <= n-1.
 ///
@@ -132,10 +133,10 @@ using BandedConstraintJacobian = BandedConstraintJacobianTpl<double>;
 
 /// How ConstrainedStepTpl solves the KKT system.
 enum class ConstrainedStepMethod {
-  /// Default (§7.2 [REC]): one banded signed factorization of the time-interleaved KKT matrix,
+  /// Default: one banded signed factorization of the time-interleaved KKT matrix,
   /// O(n (bs + nc)^3).
   kBandedKkt,
-  /// The reference's two stages (§7.2 [REF]): banded Cholesky of H, m nc solves for H^{-1} J^T,
+  /// The original IDTO code's two stages: banded Cholesky of H, m nc solves for H^{-1} J^T,
   /// dense Schur complement J H^{-1} J^T and its dense Cholesky; O(n^2 m nc bs^2 + (m nc)^3).
   /// Kept as an independent oracle and for comparison.
   kSchurComplement,
@@ -156,7 +157,7 @@ struct ConstrainedStepParametersTpl {
 };
 using ConstrainedStepParameters = ConstrainedStepParametersTpl<double>;
 
-/// Equality-constrained Gauss-Newton step of idto-method.md §7.2:
+/// Equality-constrained Gauss-Newton step (docs/method/idto.md#constrained-step):
 ///
 ///   min_dx 0.5 dx^T H dx + g^T dx   s.t.   J dx = -h,
 ///
@@ -165,8 +166,9 @@ using ConstrainedStepParameters = ConstrainedStepParametersTpl<double>;
 /// bs), J block-banded (BandedConstraintJacobianTpl, m blocks of nc rows). dx is the
 /// Gauss-Newton point of the dogleg with the merit gradient g + J^T lambda.
 ///
-/// Default method (kBandedKkt, §7.2 [REC]): order the unknowns as z_c = [x_c; lambda_{c-1}]
-/// (z_0 and blocks past the last multiplier carry nc dummy unknowns with diagonal -1). Each
+/// Default method (kBandedKkt, docs/method/idto.md#banded-kkt-factorization): order the
+/// unknowns as z_c = [x_c; lambda_{c-1}] (z_0 and blocks past the last multiplier carry nc
+/// dummy unknowns with diagonal -1). Each
 /// lambda_{c-1} couples only to x_{c-2}, x_{c-1}, x_c, so the KKT matrix is block-pentadiagonal
 /// with blocks of bs + nc, and, since every multiplier comes after the unknowns it touches, its
 /// signed factorization L S L^T (S = +1 on x, -1 on lambda; PentaDiagonalSolverTpl with

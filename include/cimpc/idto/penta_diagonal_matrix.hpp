@@ -12,7 +12,7 @@
 
 namespace cimpc::idto {
 
-/// Symmetric block-pentadiagonal matrix (idto-method.md §3.5, §8.1):
+/// Symmetric block-pentadiagonal matrix (docs/method/idto.md#block-pentadiagonal-structure):
 ///
 ///   H = [ C_0  B_1^T A_2^T                      ]
 ///       [ B_1  C_1   B_2^T A_3^T                ]

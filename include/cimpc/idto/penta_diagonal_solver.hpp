@@ -16,7 +16,7 @@ enum class FactorizationFailure {
   kNonFinite,         ///< a pivot was NaN or infinite: H holds non-finite entries
 };
 
-/// Levenberg-Marquardt fallback of PentaDiagonalSolverTpl::compute_with_damping (§8.2 [REC]):
+/// Levenberg-Marquardt fallback of PentaDiagonalSolverTpl::compute_with_damping:
 /// after a failure, retry with mu_k = initial_relative * scale * growth^k, k = 0, 1, ...,
 /// where scale = max_i |H_ii| (1 if that is zero).
 template <typename Scalar>
@@ -28,7 +28,7 @@ struct FactorizationDampingTpl {
 using FactorizationDamping = FactorizationDampingTpl<double>;
 
 /// Banded block Cholesky factorization of a symmetric block-pentadiagonal matrix
-/// (idto-method.md §8.2 [REC]; replaces the block-LU Thomas algorithm of §8.1):
+/// (docs/method/idto.md#banded-cholesky; replaces the block LU of the original IDTO code):
 ///
 ///   H + mu I_+ = L S L^T,
 ///
@@ -36,8 +36,9 @@ using FactorizationDamping = FactorizationDampingTpl<double>;
 /// lower-triangular diagonal blocks; S = blockdiag(S_i), S_i = diag(I_{bs - m}, -I_m) with m =
 /// num_negative. For m = 0 (the default) this is the Cholesky factorization H = L L^T of an SPD
 /// matrix. For m > 0 it is the signed ("quasi-definite") factorization used for the
-/// time-interleaved KKT system of §7.2 [REC], in which the last m entries of each block are
-/// multipliers and the Schur complement on them is negative definite.
+/// time-interleaved KKT system (docs/method/idto.md#banded-kkt-factorization), in which the
+/// last m entries of each block are multipliers and the Schur complement on them is negative
+/// definite.
 ///
 /// Recurrences for block row i, with V_{i,k} = L_{i,k} S stored for k < i:
 ///   V_{i,i-2} = A_i L_{i-2,i-2}^{-T}
@@ -70,7 +71,7 @@ class PentaDiagonalSolverTpl {
   Eigen::ComputationInfo compute(const Matrix& H, Scalar mu = Scalar(0));
 
   /// Factorizes H; on a non-positive pivot retries with growing damping (Levenberg-Marquardt
-  /// fallback, §8.2 [REC]) until it succeeds or the attempts run out. A non-finite pivot stops
+  /// fallback) until it succeeds or the attempts run out. A non-finite pivot stops
   /// at once (damping cannot repair NaN). damping() reports the mu of the result.
   Eigen::ComputationInfo compute_with_damping(const Matrix& H, const Damping& damping = {});
 

@@ -13,7 +13,8 @@ namespace cimpc::idto {
 namespace internal {
 
 /// Unblocked in-place Cholesky G = L L^T of the lower triangle of a small dense block
-/// (Eigen's left-looking llt_inplace::unblocked, plus the pivot checks of §8.2).
+/// (Eigen's left-looking llt_inplace::unblocked, plus pivot checks;
+/// docs/method/idto.md#banded-cholesky).
 template <typename Derived>
 FactorizationFailure cholesky_lower_in_place(Eigen::MatrixBase<Derived>& G) {
   using Scalar = typename Derived::Scalar;

@@ -14,19 +14,20 @@
 
 namespace cimpc::idto {
 
-/// The trajectory optimization problem of idto-method.md §1 and §3.1:
+/// The trajectory optimization problem (docs/method/idto.md#cost):
 ///
 ///   min over q_1..q_N   dt sum_{t=0}^{N-1} [ |q_t - qn_t|^2_Qq + |v_t - vn_t|^2_Qv + |tau_t|^2_R ]
 ///                       + |q_N - qn_N|^2_Qf_q + |v_N - vn_N|^2_Qf_v
 ///
-/// with q_0 = q_init, v_0 = v_init fixed (§1.6), v_t = (q_t ⊖ q_{t-1}) / dt, a_t = (v_{t+1} - v_t) / dt
-/// and tau_t = ID(q_{t+1}, v_{t+1}, a_t) including damping and contact (§1.4).
+/// with q_0 = q_init, v_0 = v_init fixed, v_t = (q_t ⊖ q_{t-1}) / dt, a_t = (v_{t+1} - v_t) / dt
+/// and tau_t = ID(q_{t+1}, v_{t+1}, a_t) including damping and contact.
 ///
-/// Tangent-space variant (§1.2 [REC] option 2): "q_t - qn_t" is difference(model, qn_t, q_t), a
+/// Tangent space: "q_t - qn_t" is difference(model, qn_t, q_t), a
 /// vector of size nv, so Qq and Qf_q are given per VELOCITY coordinate (size nv) like Qv, R and
 /// Qf_v. For a free joint the first three entries weight the world-frame rotation-vector error
-/// [rad] and the next three the base position error [m]. A reference weight w on the raw four
-/// quaternion components corresponds to about w / 4 here (|dQ|^2 ~ |theta|^2 / 4).
+/// [rad] and the next three the base position error [m]. A weight w on the raw four
+/// quaternion components corresponds to about w / 4 here (|dQ|^2 ~ |theta|^2 / 4;
+/// docs/method/idto.md#weights-and-the-tangent-space-position-error).
 template <typename Scalar>
 struct ProblemDefinitionTpl {
   int num_steps = 0;                 ///< N >= 1: knots t = 0..N
@@ -40,7 +41,7 @@ struct ProblemDefinitionTpl {
   VectorX<Scalar> R;     ///< torque weight on every generalized force (diagonal, size nv, >= 0)
   VectorX<Scalar> Qf_q;  ///< terminal position weight (diagonal, size nv, >= 0)
   VectorX<Scalar> Qf_v;  ///< terminal velocity weight (diagonal, size nv, >= 0)
-  /// Unactuated velocity indices for the equality constraints of §7 (tau_t[U] = 0). When
+  /// Unactuated velocity indices for the equality constraints (tau_t[U] = 0). When
   /// empty (std::nullopt) they are the velocities of the free joints; an empty vector means
   /// fully actuated.
   std::optional<std::vector<int>> unactuated_dofs;

@@ -85,7 +85,7 @@ inline cholmod_dense view_dense(Eigen::Ref<Eigen::MatrixXd> X) {
 }  // namespace internal
 
 /// Sparse Cholesky A + mu I = P^T L L^T P of a symmetric positive definite matrix with
-/// SuiteSparse CHOLMOD (idto-method.md §8.2: cross-check and fallback of the banded solver).
+/// SuiteSparse CHOLMOD (cross-check and fallback of the banded solver, docs/linear_algebra.md).
 ///
 /// The symbolic analysis (fill-reducing ordering, elimination tree, supernodes) runs once per
 /// sparsity pattern (cholmod_analyze); each new set of values costs one numeric factorization
@@ -293,8 +293,9 @@ class SparseSolver {
   int num_attempts_ = 0;
 };
 
-/// The constrained step of ConstrainedStepTpl (§7.2) on the CHOLMOD path, by the reference's
-/// two stages: lambda = (J H^{-1} J^T)^{-1} (h - J H^{-1} g), dx = -H^{-1} (g + J^T lambda),
+/// The constrained step of ConstrainedStepTpl (docs/method/idto.md#constrained-step) on the
+/// CHOLMOD path, by the original IDTO code's two stages:
+/// lambda = (J H^{-1} J^T)^{-1} (h - J H^{-1} g), dx = -H^{-1} (g + J^T lambda),
 /// with H factorized by SparseSolver and the m nc x m nc Schur complement by a dense Cholesky.
 /// A cross-check of the banded KKT and the fallback for non-banded structures.
 class SparseConstrainedStep {

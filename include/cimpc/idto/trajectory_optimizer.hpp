@@ -30,7 +30,7 @@ namespace cimpc::idto {
 
 /// Why solve() stopped.
 enum class ExitStatus {
-  kConverged,            ///< a §5.5 criterion was met (check_convergence on)
+  kConverged,            ///< a convergence criterion was met (check_convergence on)
   kMaxIterations,        ///< the iteration budget ran out (the normal MPC outcome)
   kLinesearchFailed,     ///< Armijo found no sufficient decrease
   kFactorizationFailed,  ///< the (damped) Hessian / KKT factorization failed
@@ -43,7 +43,7 @@ struct IterationStatsTpl {
   int iteration = 0;
   Scalar cost = Scalar(0);                  ///< L at the iterate the step started from
   Scalar gradient_norm = Scalar(0);         ///< |g| (unscaled, without multipliers)
-  Scalar trust_ratio = Scalar(0);           ///< rho of §5.3 (1 for accepted line-search steps)
+  Scalar trust_ratio = Scalar(0);           ///< rho (1 for accepted line-search steps)
   Scalar trust_region_radius = Scalar(0);   ///< Delta used for this step
   Scalar step_norm = Scalar(0);             ///< |dq| (unscaled tangent step)
   Scalar constraint_violation = Scalar(0);  ///< max |tau_t[U]| at the starting iterate
@@ -69,7 +69,7 @@ struct SolverStatsTpl {
   double solve_time_ms = 0;
 };
 
-/// The returned trajectory. tau[t] (t = 0..N-1) acts over [t, t+1] (§1.4).
+/// The returned trajectory. tau[t] (t = 0..N-1) acts over [t, t+1].
 template <typename Scalar>
 struct SolutionTpl {
   std::vector<VectorX<Scalar>> q;    ///< N + 1 configurations
@@ -81,15 +81,16 @@ struct SolutionTpl {
   Scalar cost = Scalar(0);
 };
 
-/// Inverse Dynamics Trajectory Optimization (idto-method.md): the positions q_1..q_N are the
-/// only unknowns; velocities, accelerations and generalized forces follow from them (§1), and
-/// the cost of §3.1 is minimized by Gauss-Newton with a dogleg trust region (§5) or an Armijo
-/// line search, optionally with tau_t[U] = 0 on the unactuated DoFs (§7).
+/// Inverse Dynamics Trajectory Optimization (docs/method/idto.md): the positions q_1..q_N are
+/// the only unknowns; velocities, accelerations and generalized forces follow from them, and
+/// the cost is minimized by Gauss-Newton with a dogleg trust region or an Armijo line search,
+/// optionally with tau_t[U] = 0 on the unactuated DoFs.
 ///
-/// Choices (docs/idto.md): tangent-space steps of size nv per knot, q_t <- q_t ⊕ dq_t (§1.2
-/// [REC] option 2), v_t = (q_t ⊖ q_{t-1}) / dt with the exact log map and its exact derivative;
-/// block 0 (q_0 = q_init) stays in the linear algebra with H_00 = I and g_0 = 0 (§1.6). The
-/// partials of tau come from one compute_rnea_derivatives per knot by the chain rule of §4.9.
+/// Choices (docs/idto.md): tangent-space steps of size nv per knot, q_t <- q_t ⊕ dq_t,
+/// v_t = (q_t ⊖ q_{t-1}) / dt with the exact log map and its exact derivative; block 0
+/// (q_0 = q_init) stays in the linear algebra with H_00 = I and g_0 = 0. The partials of tau
+/// come from one compute_rnea_derivatives per knot by the chain rule
+/// (docs/method/idto.md#analytic-chain-rule).
 ///
 /// After construction no method allocates except the first solve() with a fresh Solution /
 /// SolverStats (their vectors are sized there).
@@ -109,7 +110,8 @@ class TrajectoryOptimizerTpl {
   /// buffer. The initial guess is q_t = q_init for every knot.
   TrajectoryOptimizerTpl(const Model& model, const Problem& problem,
                          const Parameters& parameters = {});
-  /// With contact (§2): every sphere of model.contact_spheres against every shape of the
+  /// With contact (docs/method/idto.md#contact-forces): every sphere of model.contact_spheres
+  /// against every shape of the
   /// environment, with parameters.contact. tau includes -sum J_c^T f.
   TrajectoryOptimizerTpl(const Model& model, const EnvironmentTpl<Scalar>& environment,
                          const Problem& problem, const Parameters& parameters = {});
@@ -121,7 +123,7 @@ class TrajectoryOptimizerTpl {
   /// True when the model has contact spheres and the environment has shapes.
   bool has_contact() const { return has_contact_; }
   int num_steps() const { return N_; }
-  /// Unactuated velocity indices (§7.1).
+  /// Unactuated velocity indices.
   const std::vector<int>& unactuated_dofs() const { return unactuated_; }
   /// True when solve() imposes tau_t[U] = 0.
   bool has_constraints() const { return nu_ > 0 && parameters_.equality_constraints; }
@@ -145,11 +147,12 @@ class TrajectoryOptimizerTpl {
 
   // ---- evaluation at arbitrary trajectories (tests, benchmarks, diagnostics) ----
 
-  /// Cost L(q) of §3.1; q has N + 1 knots with q[0] = q_init.
+  /// Cost L(q) (docs/method/idto.md#cost); q has N + 1 knots with q[0] = q_init.
   Scalar calc_cost(const Trajectory& q);
   /// Gradient (size (N+1) nv, block 0 zero) and Gauss-Newton Hessian (block 0 identity).
   void calc_gradient_and_hessian(const Trajectory& q, VectorX<Scalar>& g, Hessian& H);
-  /// Weighted residual r with L = r^T r / 2 (§3.2), size num_residuals().
+  /// Weighted residual r with L = r^T r / 2 (docs/method/idto.md#least-squares-view), size
+  /// num_residuals().
   void calc_residuals(const Trajectory& q, VectorX<Scalar>& r);
   int num_residuals() const { return (2 * N_ + 2) * nv_ + N_ * nv_; }
   /// Partials dtau_t/dq_{t+1}, dtau_t/dq_t, dtau_t/dq_{t-1} (t = 0..N-1, tangent space; blocks
@@ -183,12 +186,12 @@ class TrajectoryOptimizerTpl {
   // v_t from q_{t-1}, q_t (t >= 1) and the rotation Jacobians
   void calc_velocity(const VectorX<Scalar>& q_prev, const VectorX<Scalar>& q, VectorX<Scalar>& v,
                      Matrix3<Scalar>* rot_v0, Matrix3<Scalar>* rot_vm);
-  // tau = ID(q, v, a) + D v - sum J_c^T f (§1.4); sphere_forces (nspheres) may be null
+  // tau = ID(q, v, a) + D v - sum J_c^T f; sphere_forces (nspheres) may be null
   void calc_inverse_dynamics(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
                              const VectorX<Scalar>& a, VectorX<Scalar>& tau,
                              Vector3<Scalar>* sphere_forces = nullptr);
   // tau -= sum J_c^T f at the placements of `data` (FK at q done) and velocity v; the
-  // partials are accumulated if given. Returns whether any pair lies within the cutoff (§2.6).
+  // partials are accumulated if given. Returns whether any pair lies within the cutoff.
   bool add_contact_forces(const DataTpl<Scalar>& data, const VectorX<Scalar>& v,
                           VectorX<Scalar>& tau, MatrixX<Scalar>* dtau_dq,
                           MatrixX<Scalar>* dtau_dv, Vector3<Scalar>* sphere_forces);
@@ -293,7 +296,7 @@ using IterationStats = IterationStatsTpl<double>;
 
 /// The plan at time `time` in [0, N dt] (clamped), for a low-level controller between
 /// replans: q(s) = q_k ⊕ (lambda (q_{k+1} ⊖ q_k)), v linear between knots, tau piecewise
-/// constant (tau_k acts over [k, k+1], §1.4). Does not allocate.
+/// constant (tau_k acts over [k, k+1]). Does not allocate.
 /// @param q_out size nq; v_out, tau_out size nv
 template <typename Scalar>
 void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scalar>& solution,

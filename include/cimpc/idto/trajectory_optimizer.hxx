@@ -39,7 +39,8 @@ inline double elapsed_ms(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-/// Trust ratio rho = actual / predicted merit decrease (§5.3) and whether the step is taken.
+/// Trust ratio rho = actual / predicted merit decrease and whether the step is taken
+/// (docs/method/idto.md#trust-ratio).
 /// Both changes below the round-off level of L (10 eps / dt^2): keep the radius (rho = 1/2),
 /// but only for a step that does not increase the merit; otherwise that threshold (2200 at
 /// dt = 1e-9) would let a much worse iterate be accepted and returned. eta = 0, and
@@ -226,14 +227,14 @@ void TrajectoryOptimizerTpl<Scalar>::reset_solver_state() {
   D_.setOnes();
 }
 
-// ---------------------------------------------------------------- values (§1, §3.1)
+// ---------------------------------------------------------------- values
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_velocity(const VectorX<Scalar>& q_prev,
                                                    const VectorX<Scalar>& q, VectorX<Scalar>& v,
                                                    Matrix3<Scalar>* rot_v0,
                                                    Matrix3<Scalar>* rot_vm) {
-  // v_t = (q_t ⊖ q_{t-1}) / dt with the exact log map (§1.2 [REC] option 2)
+  // v_t = (q_t ⊖ q_{t-1}) / dt with the exact log map (docs/method/idto.md#velocity-jacobians)
   difference(model_, q_prev, q, v);
   for (int j = 0; j < nfree_; ++j) {
     const Vector3<Scalar> phi = v.template segment<3>(free_iv_[j]);
@@ -250,7 +251,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_inverse_dynamics(const VectorX<Scalar>
                                                            const VectorX<Scalar>& a,
                                                            VectorX<Scalar>& tau,
                                                            Vector3<Scalar>* sphere_forces) {
-  // §1.4: tau = M a + C v - tau_g + D v - sum J_c^T f (all at the end of the interval)
+  // tau = M a + C v - tau_g + D v - sum J_c^T f (all at the end of the interval)
   tau = rnea(model_, data_, q, v, a);
   tau.array() += model_.damping.array() * v.array();
   // rnea's forward pass left data_.X_WB, data_.J at q: the contact term reuses them
@@ -264,7 +265,7 @@ bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(const DataTpl<Scalar>& d
                                                         MatrixX<Scalar>* dtau_dq,
                                                         MatrixX<Scalar>* dtau_dv,
                                                         Vector3<Scalar>* sphere_forces) {
-  // §2: every robot sphere against every environment shape within the cutoff phi_max, at the
+  // every robot sphere against every environment shape within the cutoff phi_max, at the
   // placements of `data` (forward kinematics at q already done)
   return add_contact_generalized_forces(model_, data, environment_, parameters_.contact, phi_max_,
                                         v, tau, contact_ws_, dtau_dq, dtau_dv, sphere_forces);
@@ -278,7 +279,7 @@ void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(const DataTpl<Scala
                                                              MatrixX<Scalar>& Dv) {
   tau_c_p_.setZero();
   if (parameters_.contact_derivatives == ContactDerivativeMethod::kAnalytic) {
-    // exact in q and v (docs/contact.md §5)
+    // exact in q and v (docs/contact.md#into-generalized-coordinates)
     add_contact_forces(data, v, tau_c_p_, &Dq, &Dv, nullptr);
     return;
   }
@@ -338,7 +339,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& va
           Vector3<Scalar>(values.e_q[t].template segment<3>(free_iv_[j])));
     }
   }
-  // cost §3.1
+  // cost
   Scalar cost(0);
   for (int t = 0; t < N_; ++t) {
     w_tmp_ = values.v[t] - p.v_nom[t];
@@ -357,7 +358,8 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& va
 
 template <typename Scalar>
 Scalar TrajectoryOptimizerTpl<Scalar>::calc_merit(const Values& values) const {
-  // phi = L + h^T lambda with lambda frozen at the current iterate (§5.3, §7.2)
+  // phi = L + h^T lambda with lambda frozen at the current iterate
+  // (docs/method/idto.md#merit-function)
   if (!has_constraints()) return values.cost;
   return values.cost + values.h.dot(lambda_);
 }
@@ -409,7 +411,7 @@ void TrajectoryOptimizerTpl<Scalar>::right_multiply_map(const MatrixX<Scalar>& X
   }
 }
 
-// ---------------------------------------------------------------- partials (§4)
+// ---------------------------------------------------------------- partials
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_partials(const Trajectory& q, const Values& values) {
@@ -423,7 +425,8 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials(const Trajectory& q, const Va
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(const Trajectory& q,
                                                             const Values& values) {
-  // §4.9 chain rule with one ID derivative at (q_{t+1}, v_{t+1}, a_t):
+  // chain rule with one ID derivative at (q_{t+1}, v_{t+1}, a_t)
+  // (docs/method/idto.md#analytic-chain-rule):
   //   T+_t = Dq + (Dv + M/dt) V0_{t+1},  T0_t = (Dv + M/dt) V-_{t+1} - M/dt V0_t,
   //   T-_t = -M/dt V-_t,  with V0_t = Map(J_l^{-1}) / dt and V-_t = -Map(J_r^{-1}) / dt.
   const Scalar inv_dt = Scalar(1) / dt_;
@@ -458,7 +461,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_tau_local(int t, const VectorX<Scalar>
                                                     const VectorX<Scalar>& q,
                                                     const VectorX<Scalar>& q_next,
                                                     VectorX<Scalar>& tau) {
-  // v_t, v_{t+1}, a_t and tau_t from the three knots they depend on (§1.5)
+  // v_t, v_{t+1}, a_t and tau_t from the three knots they depend on
   if (t == 0) {
     v_a_ = problem_.v_init;
   } else {
@@ -502,7 +505,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_finite_differences(const Traj
   }
 }
 
-// ---------------------------------------------------------------- assembly (§3.3-§3.4, §6, §7)
+// ---------------------------------------------------------------- assembly
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::assemble(const Values& values) {
@@ -584,13 +587,13 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(const Values& values) {
   for (int t = 1; t <= N_; ++t) {
     H_.C(t).template triangularView<Eigen::StrictlyUpper>() = H_.C(t).transpose();
   }
-  // frozen knot 0 (§1.6)
+  // frozen knot 0
   H_.C(0).setIdentity();
 }
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_scaling() {
-  // §6: D_ii from diag(H); entries with H_ii <= 1 stay unscaled, block 0 has D = 1
+  // D_ii from diag(H); entries with H_ii <= 1 stay unscaled, block 0 has D = 1
   const bool adaptive = parameters_.scaling_method == ScalingMethod::kAdaptiveSqrt ||
                         parameters_.scaling_method == ScalingMethod::kAdaptiveDoubleSqrt;
   const bool double_sqrt = parameters_.scaling_method == ScalingMethod::kDoubleSqrt ||
@@ -625,7 +628,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_scaling() {
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::assemble_constraint_jacobian() {
-  // §7.1: row block r = tau_r[U]; columns r+1 (T+), r (T0, r >= 1), r-1 (T-, r >= 2); J~ = J D
+  // row block r = tau_r[U]; columns r+1 (T+), r (T0, r >= 1), r-1 (T-, r >= 2); J~ = J D
   auto& J = *J_;
   for (int r = 0; r < N_; ++r) {
     for (int i = 0; i < nu_; ++i) {
@@ -640,7 +643,7 @@ void TrajectoryOptimizerTpl<Scalar>::assemble_constraint_jacobian() {
   }
 }
 
-// ---------------------------------------------------------------- step (§5.2)
+// ---------------------------------------------------------------- step
 
 template <typename Scalar>
 bool TrajectoryOptimizerTpl<Scalar>::calc_dogleg_step(Scalar radius) {
@@ -661,7 +664,7 @@ bool TrajectoryOptimizerTpl<Scalar>::calc_dogleg_step(Scalar radius) {
     p_ = p_gn_;
     return false;
   }
-  // |p_U + s (p_H - p_U)| = Delta, computed relative to Delta for round-off (§5.2)
+  // |p_U + s (p_H - p_U)| = Delta, computed relative to Delta for round-off
   p_ = (p_gn_ - p_cauchy_) / radius;
   const Scalar a = p_.squaredNorm();
   const Scalar b = Scalar(2) * (p_cauchy_ / radius).dot(p_);
@@ -695,7 +698,7 @@ bool TrajectoryOptimizerTpl<Scalar>::check_convergence(Scalar cost_prev, Scalar 
   return cost_ok || gradient_ok || step_ok;
 }
 
-// ---------------------------------------------------------------- solve (§5.1)
+// ---------------------------------------------------------------- solve
 
 template <typename Scalar>
 ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stats) {
@@ -746,7 +749,7 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
     }
     it.gradient_norm = g_.norm();
 
-    // Gauss-Newton point (and multipliers): one factorization per iterate (§8.2 [REC])
+    // Gauss-Newton point (and multipliers): one factorization per iterate
     auto start = Clock::now();
     if (!factorization_valid_) {
       const Eigen::ComputationInfo info =
@@ -765,7 +768,7 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
       start = Clock::now();
       if (constrained) {
         constrained_step_->solve(g_scaled_, values_.h, p_gn_, lambda_);
-        // merit gradient g~ + J~^T lambda (§7.2 step 2); Hp_ as scratch
+        // merit gradient g~ + J~^T lambda; Hp_ as scratch
         J_->multiply_transpose(lambda_, Hp_);
         g_merit_ = g_scaled_ + Hp_;
         values_.merit = calc_merit(values_);
@@ -780,7 +783,7 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
     bool accepted = false;
     if (parameters_.method == SolverMethod::kTrustRegion) {
       const bool boundary = calc_dogleg_step(radius_);
-      // predicted decrease of the model, in scaled variables (§5.3)
+      // predicted decrease of the model, in scaled variables
       H_scaled_.multiply(p_, Hp_);
       const Scalar predicted = -g_merit_.dot(p_) - Scalar(0.5) * p_.dot(Hp_);
       dq_ = D_.cwiseProduct(p_);
@@ -796,14 +799,14 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
       it.trust_ratio = rho;
       it.step_norm = dq_.norm();
       accepted = step.accepted;
-      // radius update §5.4
+      // radius update (docs/method/idto.md#radius-update)
       if (rho < Scalar(0.25)) {
         radius_ = radius_ / Scalar(4);
       } else if (rho > Scalar(0.75) && boundary) {
         radius_ = std::min(Scalar(2) * radius_, parameters_.trust_region_max);
       }
     } else {
-      // Armijo on L along the Gauss-Newton direction, unscaled (§5.6; ignores constraints)
+      // Armijo on L along the Gauss-Newton direction, unscaled (ignores constraints)
       dq_ = D_.cwiseProduct(p_gn_);
       const Scalar slope = g_.dot(dq_);
       it.time_step_ms = internal::elapsed_ms(start);
@@ -840,7 +843,7 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
         using std::sqrt;
         if (check_convergence(cost_prev, values_.cost, g_.dot(dq_), it.step_norm, sqrt(q_norm))) {
           stats.status = ExitStatus::kConverged;
-          stats.reason = "a convergence criterion of §5.5 was met";
+          stats.reason = "a convergence criterion was met";
         }
       }
     }
@@ -900,7 +903,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_gradient_and_hessian(const Trajectory&
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX<Scalar>& r) {
-  // §3.2: sqrt(2 dt Q) blocks for t = 0..N-1, then the terminal ones
+  // sqrt(2 dt Q) blocks for t = 0..N-1, then the terminal ones
   using std::sqrt;
   check_trajectory(q, "q");
   calc_values(q, trial_values_);

@@ -26,7 +26,7 @@ namespace cimpc::io {
 enum class InitialGuess {
   kInitial,  ///< q_t = q_init for every knot (the optimizer's default)
   kNominal,  ///< the nominal trajectory q_nom
-  kGoal,     ///< q_t = the last nominal configuration (§10.2 hopper: "guess = end")
+  kGoal,     ///< q_t = the last nominal configuration (as the IDTO hopper example)
 };
 
 /// A loaded problem file.

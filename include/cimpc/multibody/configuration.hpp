@@ -12,7 +12,8 @@
 
 namespace cimpc {
 
-/// THE state layout of cimpc (Drake's; idto-method.md §0), pinned by tests/multibody:
+/// THE state layout of cimpc (Drake's; docs/dynamics.md#state-layout-public), pinned by
+/// tests/multibody:
 ///
 ///   free joint   q = [Q_WB (w, x, y, z), p_WB (x, y, z)]     v = [w_WB in W, v_WB in W]
 ///   revolute     q = angle                                   v = angle rate

@@ -10,7 +10,7 @@
 
 namespace cimpc::sim {
 
-/// Joint-space PD with feed-forward for the actuated joints (hlip-reference.md §11.1):
+/// Joint-space PD with feed-forward for the actuated joints (docs/method/hlip.md#low-level-tracking):
 ///   u_j = tau*_j - Kp_j (q_j - q*_j) - Kd_j (v_j - v*_j),   |u_j| <= effort_j,
 /// returned as a generalized force of size nv (zero on the unactuated base rows).
 struct PdGains {

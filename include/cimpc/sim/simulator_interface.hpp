@@ -1,6 +1,6 @@
 #pragma once
 
-// What the closed loop needs from a physics engine (docs/simulator.md#engines): the state,
+// What the closed loop needs from a physics engine (docs/simulator.md#the-simulators): the state,
 // one step under joint PD targets and generalized forces, and the contact state of every
 // robot sphere. Two implementations: the built-in Simulator (simulator.hpp, Eigen only) and
 // MujocoSimulator (mujoco_simulator.hpp, needs MuJoCo). make_simulator picks one by name.
