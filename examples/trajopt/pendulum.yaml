@@ -1,5 +1,4 @@
-# Pendulum swing-up (docs/method/idto.md#pendulum): from hanging (q = 0) to upright
-# (q = 3.1415) in 2 s.
+# Pendulum swing-up (docs/method/idto.md#pendulum): hanging (q = 0) to upright (3.1415) in 2 s.
 urdf: pendulum.urdf
 floating_base: false
 problem:

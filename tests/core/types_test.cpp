@@ -1,12 +1,15 @@
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
 #include <catch2/catch.hpp>
 
 #include "cimpc/core/assert.hpp"
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/version.hpp"
 
@@ -91,27 +94,70 @@ TEST_CASE("assert: CIMPC_CHECK_SIZE evaluates each argument once", "[assert]") {
   REQUIRE(g_evaluations == 2);
 }
 
-TEST_CASE("assert: CIMPC_CHECK throws Error with the streamed message", "[assert]") {
+TEST_CASE("assert: CIMPC_CHECK_AS throws the named type with the streamed message", "[assert]") {
   const double dt = -0.1;
-  REQUIRE_NOTHROW([] { CIMPC_CHECK(1 + 1 == 2, "never thrown"); }());
+  REQUIRE_NOTHROW([] { CIMPC_CHECK_AS(ConfigError, 1 + 1 == 2, "never thrown"); }());
   try {
-    CIMPC_CHECK(dt > 0.0, "dt must be positive, got " << dt);
-    FAIL("CIMPC_CHECK did not throw");
-  } catch (const cimpc::DimensionError&) {
-    FAIL("CIMPC_CHECK threw the size-check exception");
-  } catch (const cimpc::Error& e) {
+    CIMPC_CHECK_AS(ConfigError, dt > 0.0, "dt must be positive, got " << dt);
+    FAIL("CIMPC_CHECK_AS did not throw");
+  } catch (const cimpc::ConfigError& e) {
     REQUIRE(std::string(e.what()) == "dt must be positive, got -0.1");
+  }
+  REQUIRE_THROWS_AS([] { CIMPC_CHECK_AS(LogicError, false, "solve before factorize"); }(), cimpc::LogicError);
+  // the type is the one named, not a sibling
+  try {
+    CIMPC_CHECK_AS(DimensionError, false, "index 7 outside [0, 3)");
+  } catch (const cimpc::ConfigError&) {
+    FAIL("a DimensionError was caught as a ConfigError");
+  } catch (const cimpc::DimensionError& e) {
+    REQUIRE(std::string(e.what()) == "index 7 outside [0, 3)");
   }
 }
 
-TEST_CASE("assert: CIMPC_CHECK is one statement in unbraced if/else", "[assert]") {
+TEST_CASE("assert: CIMPC_CHECK_AS is one statement in unbraced if/else", "[assert]") {
   int branch = 0;
   const bool take_first = false;
   if (take_first)
-    CIMPC_CHECK(false, "first branch");
+    CIMPC_CHECK_AS(ConfigError, false, "first branch");
   else
     branch = 2;
   REQUIRE(branch == 2);
+}
+
+TEST_CASE("finite: value_of, is_finite and all_finite on scalars, blocks and autodiff", "[finite]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(cimpc::value_of(2.5f) == 2.5);
+  CHECK(cimpc::is_finite(1.0));
+  CHECK_FALSE(cimpc::is_finite(nan));
+  CHECK_FALSE(cimpc::is_finite(-inf));
+  using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+  AD a(3.0, Eigen::VectorXd::Constant(2, nan));  // only the value counts
+  CHECK(cimpc::value_of(a) == 3.0);
+  CHECK(cimpc::is_finite(a));
+  a.value() = inf;
+  CHECK_FALSE(cimpc::is_finite(a));
+
+  Eigen::MatrixXd m = Eigen::MatrixXd::Ones(4, 3);
+  CHECK(cimpc::all_finite(m));
+  m(3, 2) = nan;  // the last entry: the loop must reach it
+  CHECK_FALSE(cimpc::all_finite(m));
+  CHECK(cimpc::all_finite(m.topRows(3)));
+  CHECK_FALSE(cimpc::all_finite(m.row(3)));  // a strided row
+  // strided vectors: entries 0, 2, ..., 10 miss the NaN at 11; entries 1, 3, ..., 11 hold it
+  using Strided = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<>>;
+  CHECK(cimpc::all_finite(Strided(m.data(), 6, Eigen::InnerStride<>(2))));
+  CHECK_FALSE(cimpc::all_finite(Strided(m.data() + 1, 6, Eigen::InnerStride<>(2))));
+}
+
+TEST_CASE("finite: check_finite and check_all_finite name the input", "[finite]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE_NOTHROW(cimpc::check_finite(1.0, "'dt'"));
+  REQUIRE_THROWS_AS(cimpc::check_finite(nan, "'dt'"), cimpc::NumericalError);
+  REQUIRE_THROWS_WITH(cimpc::check_finite(nan, "'dt'"), "'dt' is not finite");
+  Eigen::Vector3d v(1, nan, 2);
+  REQUIRE_THROWS_WITH(cimpc::check_all_finite(v, "'q'"), "'q' contains NaN or infinite entries");
+  REQUIRE_NOTHROW(cimpc::check_all_finite(v.head(1), "'q'"));
 }
 
 TEST_CASE("exceptions: every cimpc exception is a cimpc::Error and a std::runtime_error",
@@ -121,9 +167,13 @@ TEST_CASE("exceptions: every cimpc exception is a cimpc::Error and a std::runtim
   STATIC_REQUIRE(std::is_base_of_v<cimpc::Error, cimpc::ParseError>);
   STATIC_REQUIRE(std::is_base_of_v<cimpc::Error, cimpc::ConfigError>);
   STATIC_REQUIRE(std::is_base_of_v<cimpc::Error, cimpc::NumericalError>);
+  STATIC_REQUIRE(std::is_base_of_v<cimpc::Error, cimpc::IoError>);
+  STATIC_REQUIRE(std::is_base_of_v<cimpc::Error, cimpc::LogicError>);
   // The children are siblings: a ParseError must not be caught as a ConfigError.
   STATIC_REQUIRE(!std::is_base_of_v<cimpc::ConfigError, cimpc::ParseError>);
   STATIC_REQUIRE(!std::is_base_of_v<cimpc::DimensionError, cimpc::NumericalError>);
+  STATIC_REQUIRE(!std::is_base_of_v<cimpc::ConfigError, cimpc::LogicError>);
+  STATIC_REQUIRE(!std::is_base_of_v<cimpc::NumericalError, cimpc::IoError>);
 
   REQUIRE_THROWS_AS(throw cimpc::ParseError("bad.urdf: <joint>: missing type"), cimpc::Error);
   REQUIRE_THROWS_AS(throw cimpc::NumericalError("q(3) is NaN"), std::runtime_error);

@@ -7,6 +7,9 @@
 #include "cimpc/hlip/foot_placement.hpp"
 
 using namespace cimpc::hlip;
+using cimpc::Matrix2;
+using cimpc::Quaternion4;
+using cimpc::Vector2;
 
 TEST_CASE("foot_placement: deadbeat error map is nilpotent", "[foot_placement]") {
   for (double t_dsp : {0.0, 0.05, 0.1}) {

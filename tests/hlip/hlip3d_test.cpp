@@ -7,6 +7,9 @@
 #include "cimpc/hlip/hlip3d.hpp"
 
 using namespace cimpc::hlip;
+using cimpc::Matrix2;
+using cimpc::Quaternion4;
+using cimpc::Vector2;
 using Vec3 = cimpc::Vector3<double>;
 
 namespace {

@@ -6,6 +6,9 @@
 #include "cimpc/hlip/hlip.hpp"
 
 using namespace cimpc::hlip;
+using cimpc::Matrix2;
+using cimpc::Quaternion4;
+using cimpc::Vector2;
 
 namespace {
 

@@ -7,6 +7,9 @@
 #include "test_utils/achilles_biped.hpp"
 
 using namespace cimpc::hlip;
+using cimpc::Matrix2;
+using cimpc::Quaternion4;
+using cimpc::Vector2;
 using Vec3 = cimpc::Vector3<double>;
 using VecX = cimpc::VectorX<double>;
 namespace ach = cimpc::test::achilles;

@@ -2,6 +2,7 @@
 // free-floating box (quaternion path), the ratio test and radius updates, warm start and MPC
 // shift, no allocation.
 
+#include <numbers>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -29,7 +30,7 @@ idto::ProblemDefinition box_problem(const Model& model, int N, double dt) {
   p.q_init = neutral(model);
   p.v_init = Eigen::VectorXd::Zero(6);
   Eigen::VectorXd q_goal = p.q_init;
-  q_goal.head<4>() << std::cos(M_PI / 4), 0, 0, std::sin(M_PI / 4);
+  q_goal.head<4>() << std::cos(std::numbers::pi / 4), 0, 0, std::sin(std::numbers::pi / 4);
   q_goal.segment<3>(4) << 0.5, 0, 0;
   p.Qq = Eigen::VectorXd::Constant(6, 0.1);
   p.Qv = Eigen::VectorXd::Constant(6, 0.1);

@@ -29,9 +29,9 @@ namespace cimpc::test {
 /// link is fused into the world.
 inline std::string wrap_urdf_for_mujoco(const std::string& urdf, const std::string& root_link) {
   const auto robot = urdf.find("<robot");
-  CIMPC_CHECK(robot != std::string::npos, "wrap_urdf_for_mujoco: no <robot> element");
+  CIMPC_CHECK_AS(ConfigError, robot != std::string::npos, "wrap_urdf_for_mujoco: no <robot> element");
   const auto open_end = urdf.find('>', robot);
-  CIMPC_CHECK(open_end != std::string::npos, "wrap_urdf_for_mujoco: unterminated <robot>");
+  CIMPC_CHECK_AS(ConfigError, open_end != std::string::npos, "wrap_urdf_for_mujoco: unterminated <robot>");
   std::string out = urdf;
   out.insert(open_end + 1,
              "\n<mujoco><compiler angle=\"radian\" fusestatic=\"true\" discardvisual=\"true\""
@@ -95,7 +95,7 @@ struct MujocoModel {
 
 inline std::string read_text_file(const std::string& path) {
   std::ifstream in(path);
-  CIMPC_CHECK(in.good(), "cannot read '" << path << "'");
+  CIMPC_CHECK_AS(Error, in.good(), "cannot read '" << path << "'");
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -106,7 +106,7 @@ inline std::string read_text_file(const std::string& path) {
 /// stiffness are zeroed, contacts, limits, friction loss and equality constraints disabled.
 /// Throws cimpc::Error when MuJoCo fails or the two models disagree in structure.
 inline MujocoModel load_mujoco_model(const Model& model, const std::string& urdf_path) {
-  CIMPC_CHECK(model.has_floating_base(), "load_mujoco_model: the cimpc model needs a free base");
+  CIMPC_CHECK_AS(ConfigError, model.has_floating_base(), "load_mujoco_model: the cimpc model needs a free base");
   const std::string text = wrap_urdf_for_mujoco(read_text_file(urdf_path), model.body_names[1]);
   const auto dir = std::filesystem::temp_directory_path() /
                    ("cimpc_mujoco_" + std::to_string(::getpid()));
@@ -119,7 +119,7 @@ inline MujocoModel load_mujoco_model(const Model& model, const std::string& urdf
   char error[1000] = "";
   mjModel* raw = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   std::filesystem::remove_all(dir);
-  CIMPC_CHECK(raw != nullptr, "MuJoCo could not load '" << urdf_path << "': " << error);
+  CIMPC_CHECK_AS(Error, raw != nullptr, "MuJoCo could not load '" << urdf_path << "': " << error);
 
   MujocoModel mj;
   mj.m.reset(raw);
@@ -133,15 +133,15 @@ inline MujocoModel load_mujoco_model(const Model& model, const std::string& urdf
   m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_LIMIT | mjDSBL_FRICTIONLOSS | mjDSBL_EQUALITY;
   mj.d.reset(mj_makeData(m));
 
-  CIMPC_CHECK(m->nq == model.nq && m->nv == model.nv,
+  CIMPC_CHECK_AS(LogicError, m->nq == model.nq && m->nv == model.nv,
               "MuJoCo has nq " << m->nq << ", nv " << m->nv << "; cimpc " << model.nq << ", "
                                << model.nv);
-  CIMPC_CHECK(m->njnt == model.nbodies - 1 && m->nbody == model.nbodies,
+  CIMPC_CHECK_AS(LogicError, m->njnt == model.nbodies - 1 && m->nbody == model.nbodies,
               "MuJoCo has " << m->njnt << " joints and " << m->nbody << " bodies; cimpc "
                             << model.nbodies - 1 << " and " << model.nbodies);
-  CIMPC_CHECK(m->nu == 0, "MuJoCo model has actuators");
+  CIMPC_CHECK_AS(LogicError, m->nu == 0, "MuJoCo model has actuators");
   for (int k = 0; k < 3; ++k)
-    CIMPC_CHECK(m->opt.gravity[k] == model.gravity[k], "gravity differs");
+    CIMPC_CHECK_AS(LogicError, m->opt.gravity[k] == model.gravity[k], "gravity differs");
 
   // joints by name: type, addresses, body
   mj.q_index.assign(model.nq, -1);
@@ -150,11 +150,11 @@ inline MujocoModel load_mujoco_model(const Model& model, const std::string& urdf
   for (int b = 1; b < model.nbodies; ++b) {
     const std::string& name = model.joint_names[b];
     const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
-    CIMPC_CHECK(j >= 0, "MuJoCo has no joint '" << name << "'");
+    CIMPC_CHECK_AS(LogicError, j >= 0, "MuJoCo has no joint '" << name << "'");
     const int expected = model.joint_type[b] == JointType::kFree       ? mjJNT_FREE
                          : model.joint_type[b] == JointType::kRevolute ? mjJNT_HINGE
                                                                        : mjJNT_SLIDE;
-    CIMPC_CHECK(m->jnt_type[j] == expected, "joint '" << name << "' has another type in MuJoCo");
+    CIMPC_CHECK_AS(LogicError, m->jnt_type[j] == expected, "joint '" << name << "' has another type in MuJoCo");
     for (int k = 0; k < model.nq_joint[b]; ++k) mj.q_index[model.idx_q[b] + k] = m->jnt_qposadr[j] + k;
     for (int k = 0; k < model.nv_joint[b]; ++k) mj.v_index[model.idx_v[b] + k] = m->jnt_dofadr[j] + k;
     mj.body_index[b] = m->jnt_bodyid[j];
@@ -168,11 +168,11 @@ inline MujocoModel load_mujoco_model(const Model& model, const std::string& urdf
         continue;
       const Eigen::Vector3d p(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
       if ((p - sphere.p_BC).norm() < 1e-9 && std::abs(m->geom_size[3 * g] - sphere.radius) < 1e-12) {
-        CIMPC_CHECK(found < 0, "two MuJoCo geoms match sphere '" << sphere.name << "'");
+        CIMPC_CHECK_AS(LogicError, found < 0, "two MuJoCo geoms match sphere '" << sphere.name << "'");
         found = g;
       }
     }
-    CIMPC_CHECK(found >= 0, "no MuJoCo geom matches sphere '" << sphere.name << "'");
+    CIMPC_CHECK_AS(LogicError, found >= 0, "no MuJoCo geom matches sphere '" << sphere.name << "'");
     mj.sphere_geom.push_back(found);
   }
   return mj;

@@ -1,3 +1,4 @@
+#include <numbers>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -15,10 +16,10 @@ TEST_CASE("state layout: free joint is [quat wxyz, p] and [w world, v world]", "
   REQUIRE(model.nv == 6);
   // a yaw rate integrates into a quaternion about z, scalar first
   VectorXd v = VectorXd::Zero(6);
-  v[StateLayout::kAngular + 2] = M_PI / 2;
+  v[StateLayout::kAngular + 2] = std::numbers::pi / 2;
   const VectorXd q1 = integrate(model, neutral(model), v);
-  CHECK(q1[StateLayout::kQuaternionW] == Approx(std::cos(M_PI / 4)));
-  CHECK(q1[3] == Approx(std::sin(M_PI / 4)));
+  CHECK(q1[StateLayout::kQuaternionW] == Approx(std::cos(std::numbers::pi / 4)));
+  CHECK(q1[3] == Approx(std::sin(std::numbers::pi / 4)));
   // after the yaw, a linear velocity along world x still moves along world x
   VectorXd v_lin = VectorXd::Zero(6);
   v_lin[StateLayout::kLinear] = 1.0;
@@ -32,7 +33,7 @@ TEST_CASE("state layout: free joint is [quat wxyz, p] and [w world, v world]", "
   const VectorXd q3 = integrate(model, q1, v_rot);
   forward_kinematics(model, data, q3);
   const Matrix3<double> R_expected = rotation_exp<double>(Vector3<double>(0.3, 0, 0)) *
-                                     rotation_exp<double>(Vector3<double>(0, 0, M_PI / 2));
+                                     rotation_exp<double>(Vector3<double>(0, 0, std::numbers::pi / 2));
   CHECK((data.X_WB[1].R - R_expected).norm() < 1e-12);
 }
 

@@ -2,7 +2,6 @@
 
 #include "cimpc/cimpc.hpp"
 #include "cimpc/io/urdf.hpp"
-#include "cimpc/sim/pd_controller.hpp"
 #include "cimpc/sim/simulator.hpp"
 #include "test_utils/models.hpp"
 
@@ -13,8 +12,11 @@ namespace {
 
 // the paper's joint PD gains (its parameter file: examples/achilles/walker.yaml `pd:`), per
 // velocity index
-sim::PdGains paper_gains(const Model& model) {
-  sim::PdGains gains{VectorXd::Zero(model.nv), VectorXd::Zero(model.nv)};
+struct Gains {
+  VectorXd kp, kd;
+};
+Gains paper_gains(const Model& model) {
+  Gains gains{VectorXd::Zero(model.nv), VectorXd::Zero(model.nv)};
   const double leg_kp[5] = {800, 800, 800, 900, 150}, leg_kd[5] = {10, 10, 10, 10, 1};
   const double arm_kp[4] = {100, 100, 100, 100}, arm_kd[4] = {5, 5, 5, 5};
   for (int side = 0; side < 2; ++side) {
@@ -36,7 +38,7 @@ sim::PdGains paper_gains(const Model& model) {
 TEST_CASE("achilles stands on q0 under implicit PD for 2 s without falling or slipping", "[simulator][achilles]") {
   const Model model = io::load_urdf(test::achilles_urdf_path());
   sim::Simulator simulator(model, Environment::flat_ground(), sim::SimulatorParameters());
-  const sim::PdGains gains = paper_gains(model);
+  const Gains gains = paper_gains(model);
   const VectorXd q0 = test::achilles_q0();
   const sim::Simulator::PdTarget target{q0, VectorXd::Zero(model.nv), gains.kp, gains.kd};
   simulator.set_state(q0, VectorXd::Zero(model.nv));

@@ -1,10 +1,10 @@
+#include <numbers>
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "cimpc/algorithm/center_of_mass.hpp"
 #include "cimpc/cimpc.hpp"
-#include "cimpc/sim/pd_controller.hpp"
 #include "cimpc/sim/simulator.hpp"
 
 using namespace cimpc;
@@ -96,11 +96,11 @@ std::pair<double, double> slide_on_incline(double theta, double mu, double secon
 TEST_CASE("simulator: a box on an incline sticks below atan(mu) and slides above", "[simulator][friction]") {
   const double mu = 0.5;
   // tan(20 deg) = 0.36 < mu: it stays put
-  const auto [s_stick, v_stick] = slide_on_incline(20.0 * M_PI / 180, mu, 1.0);
+  const auto [s_stick, v_stick] = slide_on_incline(20.0 * std::numbers::pi / 180, mu, 1.0);
   CHECK(std::abs(s_stick) < 1e-4);
   CHECK(std::abs(v_stick) < 1e-4);
   // tan(35 deg) = 0.70 > mu: it accelerates at g (sin - mu cos) down the slope (+x of the incline)
-  const double theta = 35.0 * M_PI / 180;
+  const double theta = 35.0 * std::numbers::pi / 180;
   const auto [s_slide, v_slide] = slide_on_incline(theta, mu, 1.0);
   const double accel = 9.81 * (std::sin(theta) - mu * std::cos(theta));
   CHECK(v_slide == Approx(accel * 1.0).epsilon(0.03));
@@ -164,23 +164,38 @@ TEST_CASE("simulator: deep penetration and NaN stop with a clear error", "[simul
   CHECK_THROWS_AS(sim::Simulator(model, Environment::flat_ground(), bad), ConfigError);
 }
 
-TEST_CASE("pd controller: feedback sign, feed-forward and saturation", "[pd]") {
-  const Model model = build_random_tree<double>(3, true, 4);
-  Model limited = model;
-  limited.effort_limit.setConstant(5.0);
-  sim::PdGains gains{VectorXd::Constant(model.nv, 100.0), VectorXd::Constant(model.nv, 2.0)};
-  sim::PdController pd(limited, gains);
-  VectorXd q = neutral(model), q_ref = q;
-  q_ref[7] += 0.01;  // first joint (q index 7 = v index 6)
-  VectorXd v = VectorXd::Zero(model.nv), v_ref = v, tau_ff = VectorXd::Zero(model.nv);
-  v[7] = 0.5;
+TEST_CASE("simulator PD: feedback sign, feed-forward and saturation", "[pd]") {
+  // the one PD law of cimpc (sim::PdTarget): u = tau_ff - Kp (q + dt v+ - q_ref) - Kd (v+ - v_ref),
+  // read back from applied_force() after one step from rest, without gravity or contact
+  Model model = build_random_tree<double>(3, true, 4);
+  model.gravity.setZero();
+  model.effort_limit.setConstant(5.0);
+  sim::SimulatorParameters params;
+  const VectorXd q = neutral(model);
+  VectorXd kp = VectorXd::Constant(model.nv, 100.0), kd = VectorXd::Constant(model.nv, 2.0);
+  kp.head<6>().setZero();  // the base is not actuated
+  kd.head<6>().setZero();
+  sim::PdTarget target{q, VectorXd::Zero(model.nv), kp, kd};
+  target.q_ref[7] += 0.01;  // first joint (q index 7 = v index 6)
+  VectorXd tau_ff = VectorXd::Zero(model.nv);
   tau_ff[8] = 1.0;
-  const VectorXd u = pd.compute(q, v, q_ref, v_ref, tau_ff);
-  CHECK(u.head<6>().norm() == 0.0);            // the base is not actuated
-  CHECK(u[6] == Approx(100.0 * 0.01));         // pulls toward the reference
-  CHECK(u[7] == Approx(-2.0 * 0.5));           // damps the velocity
-  CHECK(u[8] == Approx(1.0));                  // feed-forward passes through
-  q_ref[7] += 1.0;
-  CHECK(pd.compute(q, v, q_ref, v_ref, tau_ff)[6] == Approx(5.0));  // saturated
-  CHECK_THROWS_AS(pd.compute(q, VectorXd::Zero(2), q_ref, v_ref, tau_ff), DimensionError);
+  const auto applied_after_one_step = [&](const sim::PdTarget& pd) {
+    sim::Simulator simulator(model, Environment(), params);
+    simulator.set_state(q, VectorXd::Zero(model.nv));
+    simulator.step(tau_ff, &pd);
+    return VectorXd(simulator.applied_force());
+  };
+  const VectorXd u = applied_after_one_step(target);
+  CHECK(u.head<6>().norm() == 0.0);
+  CHECK(u[6] == Approx(100.0 * 0.01).epsilon(0.05));  // pulls toward the reference
+  CHECK(u[8] == Approx(1.0).epsilon(0.05));           // feed-forward passes through
+  // damping: a reference velocity pulls the joint along it
+  sim::PdTarget moving = sim::PdTarget{q, VectorXd::Zero(model.nv), kp, kd};
+  moving.v_ref[7] = 0.5;
+  CHECK(applied_after_one_step(moving)[7] == Approx(2.0 * 0.5).epsilon(0.05));
+  target.q_ref[7] += 1.0;
+  CHECK(applied_after_one_step(target)[6] == 5.0);  // saturated at the effort limit
+  sim::PdTarget short_gains = target;
+  short_gains.kd = VectorXd::Zero(2);
+  CHECK_THROWS_AS(applied_after_one_step(short_gains), DimensionError);
 }

@@ -17,7 +17,7 @@ void compute_aba_derivatives(const ModelTpl<Scalar>& model, DataTpl<Scalar>& dat
   aba(model, data, q, v, tau);
   compute_rnea_derivatives(model, data, q, v, data.ddq);  // reads ddq, never writes it
   data.M_llt.compute(data.M);
-  CIMPC_CHECK(data.M_llt.info() == Eigen::Success,
+  CIMPC_CHECK_AS(NumericalError, data.M_llt.info() == Eigen::Success,
               "compute_aba_derivatives: mass matrix is not positive definite");
   data.Minv.setIdentity();
   data.M_llt.solveInPlace(data.Minv);

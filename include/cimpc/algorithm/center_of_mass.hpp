@@ -12,7 +12,7 @@ const Vector3<Scalar>& center_of_mass(const ModelTpl<Scalar>& model, DataTpl<Sca
                                       bool with_velocity = false) {
   internal::check_data(model, data);
   const Scalar m = model.total_mass();
-  CIMPC_CHECK(internal::value_of(m) > 0.0, "center_of_mass: the model has no mass");
+  CIMPC_CHECK_AS(ConfigError, cimpc::value_of(m) > 0.0, "center_of_mass: the model has no mass");
   data.com.setZero();
   data.v_com.setZero();
   for (int b = 1; b < model.nbodies; ++b) {
@@ -34,7 +34,7 @@ template <typename Scalar>
 const Matrix3X<Scalar>& center_of_mass_jacobian(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data) {
   internal::check_data(model, data);
   const Scalar m = model.total_mass();
-  CIMPC_CHECK(internal::value_of(m) > 0.0, "center_of_mass_jacobian: the model has no mass");
+  CIMPC_CHECK_AS(ConfigError, cimpc::value_of(m) > 0.0, "center_of_mass_jacobian: the model has no mass");
   data.J_com.setZero();
   Matrix3X<Scalar> J_point(3, model.nv);
   for (int b = 1; b < model.nbodies; ++b) {

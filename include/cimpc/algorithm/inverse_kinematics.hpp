@@ -45,12 +45,12 @@ InverseKinematicsResultTpl<Scalar> frame_inverse_kinematics(
     const InverseKinematicsOptions& options = InverseKinematicsOptions()) {
   using std::sqrt;
   check_configuration(model, q_init, "q_init");
-  CIMPC_CHECK(frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
+  CIMPC_CHECK_AS(DimensionError, frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
               "frame_inverse_kinematics: frame index " << frame_id << " out of range");
-  CIMPC_CHECK(!free_dofs.empty(), "frame_inverse_kinematics: no free coordinates given");
+  CIMPC_CHECK_AS(ConfigError, !free_dofs.empty(), "frame_inverse_kinematics: no free coordinates given");
   for (int i : free_dofs)
-    CIMPC_CHECK(i >= 0 && i < model.nv, "frame_inverse_kinematics: free dof " << i << " out of range");
-  CIMPC_CHECK(options.max_iterations > 0 && options.damping >= 0 && options.max_step > 0,
+    CIMPC_CHECK_AS(DimensionError, i >= 0 && i < model.nv, "frame_inverse_kinematics: free dof " << i << " out of range");
+  CIMPC_CHECK_AS(ConfigError, options.max_iterations > 0 && options.damping >= 0 && options.max_step > 0,
               "frame_inverse_kinematics: invalid options");
   const int nf = static_cast<int>(free_dofs.size());
   InverseKinematicsResultTpl<Scalar> result;

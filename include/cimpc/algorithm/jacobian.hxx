@@ -31,7 +31,7 @@ template <typename Scalar>
 void frame_jacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame_id,
                     ReferenceFrame reference, Eigen::Ref<Matrix6X<std::type_identity_t<Scalar>>> J_out) {
   internal::check_data(model, data);
-  CIMPC_CHECK(frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
+  CIMPC_CHECK_AS(DimensionError, frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
               "frame_jacobian: frame index " << frame_id << " out of range");
   CIMPC_CHECK_SIZE(J_out.cols(), model.nv, "J_out (columns)");
   const auto& frame = model.frames[frame_id];
@@ -55,7 +55,7 @@ template <typename Scalar>
 void point_jacobian(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int body,
                     const Vector3<Scalar>& p_W, Eigen::Ref<Matrix3X<std::type_identity_t<Scalar>>> J_out) {
   internal::check_data(model, data);
-  CIMPC_CHECK(body >= 0 && body < model.nbodies, "point_jacobian: body index " << body);
+  CIMPC_CHECK_AS(DimensionError, body >= 0 && body < model.nbodies, "point_jacobian: body index " << body);
   CIMPC_CHECK_SIZE(J_out.cols(), model.nv, "J_out (columns)");
   J_out.setZero();
   for (int b = body; b > 0; b = model.parent[b]) {
@@ -77,7 +77,7 @@ template <typename Scalar>
 Vector6<Scalar> frame_velocity(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
                                int frame_id, ReferenceFrame reference) {
   internal::check_data(model, data);
-  CIMPC_CHECK(frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
+  CIMPC_CHECK_AS(DimensionError, frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
               "frame_velocity: frame index " << frame_id << " out of range");
   const auto& frame = model.frames[frame_id];
   Vector6<Scalar> V = data.V[frame.body];
@@ -96,9 +96,9 @@ Vector6<Scalar> frame_classical_acceleration(const ModelTpl<Scalar>& model,
                                              const DataTpl<Scalar>& data, int frame_id,
                                              ReferenceFrame reference) {
   internal::check_data(model, data);
-  CIMPC_CHECK(frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
+  CIMPC_CHECK_AS(DimensionError, frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
               "frame_classical_acceleration: frame index " << frame_id << " out of range");
-  CIMPC_CHECK(reference != ReferenceFrame::kWorld,
+  CIMPC_CHECK_AS(ConfigError, reference != ReferenceFrame::kWorld,
               "frame_classical_acceleration: use kLocal or kLocalWorldAligned");
   const auto& frame = model.frames[frame_id];
   const Vector6<Scalar>& V = data.V[frame.body];

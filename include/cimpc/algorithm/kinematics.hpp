@@ -36,7 +36,7 @@ namespace internal {
 
 template <typename Scalar>
 void check_data(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data) {
-  CIMPC_CHECK(data.nq == model.nq && data.nv == model.nv && data.nbodies == model.nbodies,
+  CIMPC_CHECK_AS(DimensionError, data.nq == model.nq && data.nv == model.nv && data.nbodies == model.nbodies,
               "Data was built for another model (nq " << data.nq << ", nv " << data.nv
                                                       << ", bodies " << data.nbodies << ")");
 }

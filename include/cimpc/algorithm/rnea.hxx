@@ -63,7 +63,7 @@ const VectorX<Scalar>& rnea(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data
                             const std::vector<Vector6<Scalar>>& f_ext_W) {
   CIMPC_CHECK_SIZE(f_ext_W.size(), model.nbodies, "f_ext_W");
   for (const auto& f : f_ext_W)
-    if (!internal::all_finite(f)) throw NumericalError("'f_ext_W' contains NaN or infinite entries");
+    if (!cimpc::all_finite(f)) throw NumericalError("'f_ext_W' contains NaN or infinite entries");
   return internal::rnea_impl<Scalar>(model, data, q, v, a, &f_ext_W, data.tau);
 }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/core/types.hpp"
 
@@ -125,11 +126,6 @@ const ContactForceTpl<Scalar>& calc_contact_force_derivatives(
 
 namespace internal {
 
-template <typename Scalar>
-bool contact_is_finite(const Scalar& x) {
-  return Eigen::Matrix<Scalar, 1, 1>::Constant(x).allFinite();
-}
-
 // log(1 + y) for small y >= 0; std::log1p keeps full relative precision far from contact,
 // other scalars (autodiff, used in tests) take the plain form.
 template <typename Scalar>
@@ -189,7 +185,7 @@ Scalar elastic_force_derivative_unchecked(const ContactParametersTpl<Scalar>& p,
 template <typename Scalar>
 void check_contact_inputs(const Scalar& phi, const Vector3<Scalar>& n,
                           const Vector3<Scalar>& v_rel) {
-  if (!contact_is_finite(phi) || !n.allFinite() || !v_rel.allFinite()) {
+  if (!cimpc::is_finite(phi) || !n.allFinite() || !v_rel.allFinite()) {
     std::ostringstream what;
     what << "compliant contact: non-finite input (phi " << phi << ", n " << n.transpose()
          << ", v_rel " << v_rel.transpose() << ")";
@@ -233,7 +229,7 @@ template <typename Scalar>
 void ContactParametersTpl<Scalar>::validate() const {
   const auto require = [](const Scalar& value, bool allow_zero, const char* name,
                           const char* symbol) {
-    const bool finite = internal::contact_is_finite(value);
+    const bool finite = cimpc::is_finite(value);
     const bool in_range = allow_zero ? value >= Scalar(0) : value > Scalar(0);
     if (!finite || !in_range) {
       std::ostringstream what;
@@ -253,7 +249,7 @@ template <typename Scalar>
 Scalar elastic_force(const ContactParametersTpl<Scalar>& parameters,
                      const std::type_identity_t<Scalar>& phi) {
   parameters.validate();
-  if (!internal::contact_is_finite(phi)) throw NumericalError("elastic_force: phi is not finite");
+  if (!cimpc::is_finite(phi)) throw NumericalError("elastic_force: phi is not finite");
   return internal::elastic_force_unchecked<Scalar>(parameters, phi);
 }
 
@@ -261,7 +257,7 @@ template <typename Scalar>
 Scalar elastic_force_derivative(const ContactParametersTpl<Scalar>& parameters,
                                 const std::type_identity_t<Scalar>& phi) {
   parameters.validate();
-  if (!internal::contact_is_finite(phi)) {
+  if (!cimpc::is_finite(phi)) {
     throw NumericalError("elastic_force_derivative: phi is not finite");
   }
   return internal::elastic_force_derivative_unchecked<Scalar>(parameters, phi);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/core/types.hpp"
 
@@ -137,17 +138,6 @@ inline std::string environment_item_label(const char* list, std::size_t index,
   throw ConfigError("environment: " + label + " " + what);
 }
 
-// finite values only; written with allFinite() so that it also works for autodiff scalars.
-template <typename Derived>
-bool environment_all_finite(const Eigen::MatrixBase<Derived>& m) {
-  return m.allFinite();
-}
-
-template <typename Scalar>
-bool environment_is_finite(const Scalar& x) {
-  return Eigen::Matrix<Scalar, 1, 1>::Constant(x).allFinite();
-}
-
 }  // namespace internal
 
 template <typename Scalar>
@@ -156,7 +146,7 @@ void EnvironmentTpl<Scalar>::validate() const {
   for (std::size_t i = 0; i < half_spaces.size(); ++i) {
     const auto& s = half_spaces[i];
     const std::string label = internal::environment_item_label("half_spaces", i, s.name);
-    if (!internal::environment_all_finite(s.n) || !internal::environment_is_finite(s.h)) {
+    if (!cimpc::all_finite(s.n) || !cimpc::is_finite(s.h)) {
       internal::throw_environment_error(label, "has a non-finite normal or offset");
     }
     // a non-unit normal would scale every distance
@@ -170,8 +160,8 @@ void EnvironmentTpl<Scalar>::validate() const {
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const auto& s = boxes[i];
     const std::string label = internal::environment_item_label("boxes", i, s.name);
-    if (!internal::environment_all_finite(s.R_WO) || !internal::environment_all_finite(s.p_WO) ||
-        !internal::environment_all_finite(s.half_extents)) {
+    if (!cimpc::all_finite(s.R_WO) || !cimpc::all_finite(s.p_WO) ||
+        !cimpc::all_finite(s.half_extents)) {
       internal::throw_environment_error(label, "has a non-finite pose or half extents");
     }
     // R_WO must be a proper rotation: orthonormal with determinant +1
@@ -192,7 +182,7 @@ void EnvironmentTpl<Scalar>::validate() const {
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     const auto& s = spheres[i];
     const std::string label = internal::environment_item_label("spheres", i, s.name);
-    if (!internal::environment_all_finite(s.p_WO) || !internal::environment_is_finite(s.radius)) {
+    if (!cimpc::all_finite(s.p_WO) || !cimpc::is_finite(s.radius)) {
       internal::throw_environment_error(label, "has a non-finite centre or radius");
     }
     if (!(s.radius > Scalar(0))) {

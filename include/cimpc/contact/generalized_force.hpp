@@ -36,7 +36,7 @@ struct ContactGeneralizedForceWorkspaceTpl {
         dfJ(Jc),
         dphi(Eigen::Matrix<Scalar, 1, Eigen::Dynamic>::Zero(1, model.nv)),
         block(MatrixX<Scalar>::Zero(model.nv, model.nv)) {
-    CIMPC_CHECK(num_shapes >= 0, "contact workspace: negative number of shapes " << num_shapes);
+    CIMPC_CHECK_AS(ConfigError, num_shapes >= 0, "contact workspace: negative number of shapes " << num_shapes);
     pairs.reserve(static_cast<std::size_t>(num_shapes));
     bodies.reserve(static_cast<std::size_t>(model.nbodies));
     dofs.reserve(static_cast<std::size_t>(model.nv));
@@ -97,7 +97,7 @@ int build_contact_chain(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& da
   for (auto it = ws.bodies.rbegin(); it != ws.bodies.rend(); ++it) {
     const int b = *it, iv = model.idx_v[b];
     if (model.joint_type[b] == JointType::kFree) {
-      CIMPC_CHECK(model.parent[b] == 0, "contact derivatives: free joint not at the root");
+      CIMPC_CHECK_AS(ConfigError, model.parent[b] == 0, "contact derivatives: free joint not at the root");
       const Vector3<Scalar>& p_B = data.X_WB[b].p;
       for (int k = 0; k < 3; ++k) {  // translation: S = [0; e_k]
         ws.S.col(m).setZero();

@@ -49,7 +49,7 @@ class NumericLegIk {
       for (std::size_t j = 0; j < leg_q.size(); ++j) angles[static_cast<Eigen::Index>(j)] = r.q[leg_q[j]];
     if (r.converged && finite) return hlip::IkStatus::kSolved;
     if (policy == hlip::IkFailurePolicy::kThrow)
-      throw Error("numeric leg IK: no solution within " + std::to_string(options_.tolerance) + " (error " +
+      throw NumericalError("numeric leg IK: no solution within " + std::to_string(options_.tolerance) + " (error " +
                   std::to_string(r.error) + ")");
     return policy == hlip::IkFailurePolicy::kClamp && finite ? hlip::IkStatus::kClamped : hlip::IkStatus::kFailed;
   }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <numbers>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -98,7 +99,7 @@ struct Scenario {
   /// Writes the generalized force of the pushes active at t into tau (size nv >= 6; base
   /// linear rows 3..5, zero elsewhere). Does not allocate.
   void push_force_at(double t, Eigen::Ref<Eigen::VectorXd> tau) const {
-    CIMPC_CHECK(tau.size() >= 6, "push_force_at: tau must have the base's 6 rows, got " << tau.size());
+    CIMPC_CHECK_AS(DimensionError, tau.size() >= 6, "push_force_at: tau must have the base's 6 rows, got " << tau.size());
     tau.setZero();
     for (const auto& p : pushes)
       if (t >= p.start && t < p.start + p.duration) tau.segment<3>(3) += p.force_W;
@@ -267,7 +268,7 @@ inline Scenario make_scenario(const std::string& name, unsigned seed = 0) {
     s.hold_start = 4.0;
     s.hold_end = 10.0;
   } else if (name == "turn") {
-    const double wz = 20.0 * M_PI / 180.0;
+    const double wz = 20.0 * std::numbers::pi / 180.0;
     s.duration = 13.0;
     s.commands = {keyframe(0.0, 0.0), keyframe(1.0, 0.0), keyframe(3.0, 0.3), keyframe(3.0, 0.3, 0.0, wz),
                   keyframe(13.0, 0.3, 0.0, wz)};

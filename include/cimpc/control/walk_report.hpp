@@ -26,8 +26,8 @@ inline nlohmann::json walk_report_json(const Model& model, const control::Scenar
   using io::internal::report::plot;
   using io::internal::report::series;
   using io::internal::report::side_color;
-  if (run.log.empty()) throw Error("report: the run has no log rows");
-  if (!(options.fps > 0) || !std::isfinite(options.fps)) throw Error("report: fps must be > 0");
+  if (run.log.empty()) throw ConfigError("report: the run has no log rows");
+  if (!(options.fps > 0) || !std::isfinite(options.fps)) throw ConfigError("report: fps must be > 0");
   const int d = options.decimals;
   const int ns = static_cast<int>(model.contact_spheres.size());
   for (const auto& row : run.log) {
@@ -36,7 +36,7 @@ inline nlohmann::json walk_report_json(const Model& model, const control::Scenar
       std::ostringstream what;
       what << "report: a log row (t = " << row.t << ") has " << row.q.size() << " positions and "
            << row.contact_force_W.size() << " contact forces, the model " << model.nq << " and " << ns;
-      throw Error(what.str());
+      throw DimensionError(what.str());
     }
   }
 

@@ -3,6 +3,7 @@
 // The controller interface run_closed_loop drives, and the HLIP reference planner both
 // controllers share.
 
+#include <numbers>
 #include <cmath>
 #include <optional>
 #include <Eigen/Core>
@@ -61,7 +62,7 @@ class HlipReferencePlanner {
     clock_ = hlip::tick_gait_clock(clock_, t, left, right, gait_);
     const hlip::MeasuredState measured{q, v, data_.com, data_.v_com};
     hlip::HlipCommand steered = command;
-    steered.wz += heading_gain_ * std::remainder(heading - internal::yaw_of(data_.X_WB[1].R), 2 * M_PI);
+    steered.wz += heading_gain_ * std::remainder(heading - internal::yaw_of(data_.X_WB[1].R), 2 * std::numbers::pi);
     reference_ = hlip::make_whole_body_reference(clock_, measured, steered, q_standing_,
                                                  reference_params_, previous_legs_);
     previous_legs_ = reference_.last_legs;

@@ -5,13 +5,16 @@
 
 #include "cimpc/core/exceptions.hpp"
 
-/// Always-on check at public entry points: throws cimpc::Error with the message.
-#define CIMPC_CHECK(cond, message)                            \
+/// Always-on check at public entry points: throws `ErrorType` (one of core/exceptions.hpp:
+/// ConfigError for a setting out of range, DimensionError for a size or an index, NumericalError
+/// for a non-finite value or a failed factorization, LogicError for a call out of order) with the
+/// streamed message, e.g. CIMPC_CHECK_AS(ConfigError, dt > 0, "time_step must be > 0, got " << dt).
+#define CIMPC_CHECK_AS(ErrorType, cond, message)              \
   do {                                                        \
     if (!(cond)) {                                            \
       std::ostringstream cimpc_check_stream_;                 \
       cimpc_check_stream_ << message;                         \
-      throw ::cimpc::Error(cimpc_check_stream_.str());        \
+      throw ::cimpc::ErrorType(cimpc_check_stream_.str());    \
     }                                                         \
   } while (false)
 
@@ -27,9 +30,9 @@
     }                                                                                    \
   } while (false)
 
-/// Internal invariant, checked in debug builds only.
+/// Internal invariant, checked in debug builds only: a failure is a bug in cimpc (LogicError).
 #ifndef NDEBUG
-#define CIMPC_ASSERT(cond, message) CIMPC_CHECK(cond, "internal error: " << message)
+#define CIMPC_ASSERT(cond, message) CIMPC_CHECK_AS(LogicError, cond, "internal error: " << message)
 #else
 #define CIMPC_ASSERT(cond, message) \
   do {                              \

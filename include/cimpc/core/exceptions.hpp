@@ -24,7 +24,8 @@ class ParseError : public Error {
   explicit ParseError(const std::string& what) : Error(what) {}
 };
 
-/// A setting is out of range or inconsistent with the model or problem.
+/// A setting or an argument's value is out of range or inconsistent with the model or problem
+/// (a time step <= 0, a non-unit quaternion, an unknown name).
 class ConfigError : public Error {
  public:
   explicit ConfigError(const std::string& what) : Error(what) {}
@@ -34,6 +35,20 @@ class ConfigError : public Error {
 class NumericalError : public Error {
  public:
   explicit NumericalError(const std::string& what) : Error(what) {}
+};
+
+/// A file or folder cannot be read or written (missing, a directory, disk full); the message
+/// names the path.
+class IoError : public Error {
+ public:
+  explicit IoError(const std::string& what) : Error(what) {}
+};
+
+/// A call out of order or an internal invariant broken (solve before a factorization, ...): a
+/// bug in the calling code or in cimpc, never a property of the input data.
+class LogicError : public Error {
+ public:
+  explicit LogicError(const std::string& what) : Error(what) {}
 };
 
 /// Input text as an error message quotes it: whole when short, otherwise its first `limit`

@@ -64,7 +64,7 @@ inline TrialKey key_of(const Json& record) {
     return TrialKey{record.at("experiment").get<std::string>(), record.at("row").get<std::string>(),
                     record.at("controller").get<std::string>(), record.at("trial").get<int>()};
   } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("trial record without its key (experiment, row, controller, trial): ") + e.what());
+    throw ParseError(std::string("trial record without its key (experiment, row, controller, trial): ") + e.what());
   }
 }
 
@@ -101,9 +101,9 @@ inline std::vector<Json> read_json_lines(const std::string& path, std::string* w
   std::vector<Json> out;
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return out;
-  if (std::filesystem::is_directory(path, ec)) throw Error("'" + path + "' is a directory, not a trial log");
+  if (std::filesystem::is_directory(path, ec)) throw IoError("'" + path + "' is a directory, not a trial log");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read '" + path + "'");
+  if (!in) throw IoError("cannot read '" + path + "'");
   std::string line;
   std::vector<std::string> lines;
   while (std::getline(in, line)) lines.push_back(line);
@@ -118,14 +118,14 @@ inline std::vector<Json> read_json_lines(const std::string& path, std::string* w
     if (lines[i].empty()) continue;
     try {
       Json j = Json::parse(lines[i]);
-      if (!j.is_object()) throw Error("not an object");
+      if (!j.is_object()) throw ParseError("not an object");
       out.push_back(std::move(j));
     } catch (const std::exception& e) {
       if (i + 1 == lines.size() && !ends_with_newline) {
         if (warning) *warning = path + ":" + std::to_string(i + 1) + ": dropped a truncated last line";
         break;
       }
-      throw Error(path + ":" + std::to_string(i + 1) + ": not a JSON object (" + e.what() + ")");
+      throw ParseError(path + ":" + std::to_string(i + 1) + ": not a JSON object (" + e.what() + ")");
     }
   }
   return out;
@@ -237,11 +237,11 @@ inline std::vector<Json> run_trials(const std::vector<TrialKey>& trials, const T
     io::write_file_atomically(options.trials_path, text);
   }
   std::ofstream log(options.trials_path, std::ios::app | std::ios::binary);
-  if (!log) throw Error("cannot append to '" + options.trials_path + "'");
+  if (!log) throw IoError("cannot append to '" + options.trials_path + "'");
   std::ofstream timing;
   if (!options.timing_path.empty()) {
     timing.open(options.timing_path, std::ios::app | std::ios::binary);
-    if (!timing) throw Error("cannot append to '" + options.timing_path + "'");
+    if (!timing) throw IoError("cannot append to '" + options.timing_path + "'");
   }
 
   Progress progress(options.progress_label, trials.size(), options.quiet);
@@ -267,7 +267,7 @@ inline std::vector<Json> run_trials(const std::vector<TrialKey>& trials, const T
         std::lock_guard<std::mutex> lock(mutex);
         log << record.dump() << '\n';
         log.flush();
-        if (!log) throw Error("cannot append to '" + options.trials_path + "' (write failed: disk full?)");
+        if (!log) throw IoError("cannot append to '" + options.trials_path + "' (write failed: disk full?)");
         if (timing.is_open()) {
           Json t = key_json(key);
           for (auto& [name, value] : out.timing.items()) t[name] = value;

@@ -26,7 +26,7 @@ enum class BlendPhiMode {
   kPaper,    ///< z0 term with z0_min, no clip, as the paper writes it
 };
 
-/// Blend settings. Defaults: the paper's values (paper Table II, examples/achilles/paper.yaml). The
+/// Blend settings. Defaults: the paper's values (paper Table II). The
 /// command terms of P are normalized by the HLIP's CommandLimits (vx_max, vy_max, wz_max, and
 /// z0_min in paper mode), passed to blend_phi: one source for both.
 template <typename Scalar>
@@ -45,9 +45,9 @@ using BlendParameters = BlendParametersTpl<double>;
 template <typename Scalar>
 Scalar blend_alpha(const Scalar& phi, const Scalar& rho1, const Scalar& rho2) {
   using std::tanh;
-  internal::check_finite(phi, "phi");
-  internal::check_finite(rho1, "rho1");
-  internal::check_finite(rho2, "rho2");
+  check_finite(phi, "hlip: input 'phi'");
+  check_finite(rho1, "hlip: input 'rho1'");
+  check_finite(rho2, "hlip: input 'rho2'");
   return Scalar(0.5) * tanh(rho1 * (phi - rho2)) + Scalar(0.5);
 }
 
@@ -60,13 +60,13 @@ template <typename Scalar>
 Scalar blend_phi(const Scalar& vx_d, const Scalar& vy_d, const Scalar& wz_d, const Scalar& z0_d,
                  const Scalar& base_vx, const Scalar& base_vy, const Scalar& base_wz,
                  const CommandLimitsTpl<Scalar>& limits, const BlendParametersTpl<Scalar>& params) {
-  internal::check_finite(vx_d, "vx_d");
-  internal::check_finite(vy_d, "vy_d");
-  internal::check_finite(wz_d, "wz_d");
-  internal::check_finite(z0_d, "z0_d");
-  internal::check_finite(base_vx, "base_vx");
-  internal::check_finite(base_vy, "base_vy");
-  internal::check_finite(base_wz, "base_wz");
+  check_finite(vx_d, "hlip: input 'vx_d'");
+  check_finite(vy_d, "hlip: input 'vy_d'");
+  check_finite(wz_d, "hlip: input 'wz_d'");
+  check_finite(z0_d, "hlip: input 'z0_d'");
+  check_finite(base_vx, "hlip: input 'base_vx'");
+  check_finite(base_vy, "hlip: input 'base_vy'");
+  check_finite(base_wz, "hlip: input 'base_wz'");
   const auto term = [](const Scalar& x, const Scalar& threshold) {
     if (!(threshold > Scalar(0))) throw ConfigError("hlip: blend thresholds must be positive");
     return (x * x) / (threshold * threshold);

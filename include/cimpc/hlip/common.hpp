@@ -7,19 +7,14 @@
 #include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/types.hpp"
 
-/// Small shared pieces of the HLIP module: 2-vectors for planar HLIP states, the foot enum,
-/// finiteness checks, and the few rotation helpers the reference generator needs.
+/// Small shared pieces of the HLIP module: the foot enum, command limits
+/// and the few rotation helpers the reference generator needs.
 /// Quaternions here are 4-vectors stored (w, x, y, z), as in cimpc's q (base quaternion first).
 namespace cimpc::hlip {
 
-template <typename Scalar>
-using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-template <typename Scalar>
-using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
-template <typename Scalar>
-using Quaternion4 = Eigen::Matrix<Scalar, 4, 1>;
 
 /// A foot (or leg side). Used for stance/swing roles and to pick the hip centre.
 enum class Foot { kLeft, kRight };
@@ -45,23 +40,6 @@ struct CommandLimitsTpl {
 using CommandLimits = CommandLimitsTpl<double>;
 
 namespace internal {
-
-/// Throws cimpc::NumericalError naming the input when x is NaN or infinite.
-template <typename Scalar>
-inline void check_finite(const Scalar& x, const char* name) {
-  using std::isfinite;
-  if (!isfinite(x)) {
-    throw NumericalError(std::string("hlip: input '") + name + "' is not finite");
-  }
-}
-
-/// Vector version of check_finite.
-template <typename Derived>
-inline void check_finite_vector(const Eigen::MatrixBase<Derived>& x, const char* name) {
-  if (!x.allFinite()) {
-    throw NumericalError(std::string("hlip: input '") + name + "' has a non-finite entry");
-  }
-}
 
 /// Rotation about z by yaw [rad].
 template <typename Scalar>

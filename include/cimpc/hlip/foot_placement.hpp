@@ -89,9 +89,9 @@ template <typename Scalar>
 FeedbackGainsTpl<Scalar> lqr_gains(const HlipConstantsTpl<Scalar>& c,
                                    const LqrWeightsTpl<Scalar>& weights) {
   using std::abs;
-  internal::check_finite(weights.q_position, "weights.q_position");
-  internal::check_finite(weights.q_velocity, "weights.q_velocity");
-  internal::check_finite(weights.r_step, "weights.r_step");
+  check_finite(weights.q_position, "hlip: input 'weights.q_position'");
+  check_finite(weights.q_velocity, "hlip: input 'weights.q_velocity'");
+  check_finite(weights.r_step, "hlip: input 'weights.r_step'");
   if (!(weights.q_position >= Scalar(0) && weights.q_velocity >= Scalar(0) &&
         weights.r_step > Scalar(0))) {
     throw ConfigError("hlip: LQR weights need q >= 0 and r > 0");

@@ -76,11 +76,11 @@ GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Sc
                                      const FootPoseTpl<Scalar>& left,
                                      const FootPoseTpl<Scalar>& right,
                                      const GaitParametersTpl<Scalar>& params) {
-  internal::check_finite(t, "t");
-  internal::check_finite_vector(left.p_W, "left.p_W");
-  internal::check_finite_vector(right.p_W, "right.p_W");
-  internal::check_finite(left.yaw, "left.yaw");
-  internal::check_finite(right.yaw, "right.yaw");
+  check_finite(t, "hlip: input 't'");
+  check_all_finite(left.p_W, "hlip: input 'left.p_W'");
+  check_all_finite(right.p_W, "hlip: input 'right.p_W'");
+  check_finite(left.yaw, "hlip: input 'left.yaw'");
+  check_finite(right.yaw, "hlip: input 'right.yaw'");
   if (!(params.t_ssp > Scalar(0))) throw ConfigError("hlip: gait t_ssp must be positive");
 
   GaitClockTpl<Scalar> next = clock;
@@ -90,7 +90,7 @@ GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Sc
     next.t_stored = t;
     next.phase_stored = Scalar(0);
   } else if (t < clock.t_stored) {
-    throw Error("hlip: gait clock time runs backwards");
+    throw LogicError("hlip: gait clock time runs backwards");
   }
 
   // switch test: first tick, or the phase has reached T_SSP
@@ -141,13 +141,13 @@ template <typename Scalar>
 std::vector<HorizonStepTpl<Scalar>> partition_horizon(const Scalar& phase0, const Scalar& dt,
                                                       int num_intervals, const Scalar& t_ssp) {
   using std::round;
-  internal::check_finite(phase0, "phase0");
-  internal::check_finite(dt, "dt");
-  internal::check_finite(t_ssp, "t_ssp");
+  check_finite(phase0, "hlip: input 'phase0'");
+  check_finite(dt, "hlip: input 'dt'");
+  check_finite(t_ssp, "hlip: input 't_ssp'");
   if (!(dt > Scalar(0))) throw ConfigError("hlip: partition dt must be positive");
   if (!(t_ssp > Scalar(0))) throw ConfigError("hlip: partition t_ssp must be positive");
   if (num_intervals < 0) throw ConfigError("hlip: partition needs N >= 0");
-  if (phase0 < Scalar(0)) throw Error("hlip: partition phase0 must be >= 0");
+  if (phase0 < Scalar(0)) throw ConfigError("hlip: partition phase0 must be >= 0");
 
   const auto rounded = [](const Scalar& x) { return round(x * Scalar(1e5)) / Scalar(1e5); };
   std::vector<HorizonStepTpl<Scalar>> steps(1);

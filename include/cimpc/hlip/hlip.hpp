@@ -50,10 +50,10 @@ HlipConstantsTpl<Scalar> compute_hlip_constants(const Scalar& z0,
                                                 const HlipParametersTpl<Scalar>& params) {
   using std::sqrt;
   using std::tanh;
-  internal::check_finite(z0, "z0");
-  internal::check_finite(params.t_ssp, "params.t_ssp");
-  internal::check_finite(params.t_dsp, "params.t_dsp");
-  internal::check_finite(params.gravity, "params.gravity");
+  check_finite(z0, "hlip: input 'z0'");
+  check_finite(params.t_ssp, "hlip: input 'params.t_ssp'");
+  check_finite(params.t_dsp, "hlip: input 'params.t_dsp'");
+  check_finite(params.gravity, "hlip: input 'params.gravity'");
   if (!(z0 > Scalar(0))) throw ConfigError("hlip: z0 must be positive");
   if (!(params.t_ssp > Scalar(0))) throw ConfigError("hlip: params.t_ssp must be positive");
   if (!(params.t_dsp >= Scalar(0))) throw ConfigError("hlip: params.t_dsp must be >= 0");

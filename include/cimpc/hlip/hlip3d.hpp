@@ -52,10 +52,10 @@ using CommandReport = CommandReportTpl<double>;
 template <typename Scalar>
 CommandReportTpl<Scalar> clip_command(const HlipCommandTpl<Scalar>& command,
                                       const CommandLimitsTpl<Scalar>& limits) {
-  internal::check_finite(command.vx, "command.vx");
-  internal::check_finite(command.vy, "command.vy");
-  internal::check_finite(command.wz, "command.wz");
-  internal::check_finite(command.z0, "command.z0");
+  check_finite(command.vx, "hlip: input 'command.vx'");
+  check_finite(command.vy, "hlip: input 'command.vy'");
+  check_finite(command.wz, "hlip: input 'command.wz'");
+  check_finite(command.z0, "hlip: input 'command.z0'");
   if (!(limits.z0_min > Scalar(0) && limits.z0_min <= limits.z0_max)) {
     throw ConfigError("hlip: command limits need 0 < z0_min <= z0_max");
   }
@@ -77,7 +77,7 @@ CommandReportTpl<Scalar> clip_command(const HlipCommandTpl<Scalar>& command,
   return report;
 }
 
-/// Settings of the 3D HLIP planner. Defaults: the paper's values (examples/achilles/paper.yaml).
+/// Settings of the 3D HLIP planner. Defaults: the paper's values (paper Table I).
 template <typename Scalar>
 struct Hlip3dParametersTpl {
   HlipParametersTpl<Scalar> hlip;        ///< T_SSP = 0.35 s, T_DSP = 0, g
@@ -234,13 +234,13 @@ HybridSolutionTpl<Scalar> plan_horizon(const GaitClockTpl<Scalar>& clock,
                                        const HlipCommandTpl<Scalar>& command, int num_intervals,
                                        const Scalar& dt,
                                        const Hlip3dParametersTpl<Scalar>& params) {
-  if (!clock.started()) throw Error("hlip: plan_horizon needs a started gait clock");
-  internal::check_finite_vector(p_com_W, "p_com_W");
-  internal::check_finite_vector(v_com_W, "v_com_W");
-  internal::check_finite_vector(clock.p_stance_W, "clock.p_stance_W");
-  internal::check_finite_vector(clock.p_swing_start_W, "clock.p_swing_start_W");
-  internal::check_finite(clock.yaw_stance, "clock.yaw_stance");
-  internal::check_finite(clock.phase, "clock.phase");
+  if (!clock.started()) throw LogicError("hlip: plan_horizon needs a started gait clock");
+  check_all_finite(p_com_W, "hlip: input 'p_com_W'");
+  check_all_finite(v_com_W, "hlip: input 'v_com_W'");
+  check_all_finite(clock.p_stance_W, "hlip: input 'clock.p_stance_W'");
+  check_all_finite(clock.p_swing_start_W, "hlip: input 'clock.p_swing_start_W'");
+  check_finite(clock.yaw_stance, "hlip: input 'clock.yaw_stance'");
+  check_finite(clock.phase, "hlip: input 'clock.phase'");
   if (params.hlip.t_dsp != Scalar(0)) {
     throw ConfigError("hlip: plan_horizon supports T_DSP = 0 only (the knots live in [0, T_SSP))");
   }

@@ -98,7 +98,7 @@ LegPoseTpl<Scalar> leg_forward_kinematics(const LegAnglesTpl<Scalar>& q,
                                           const LegGeometryTpl<Scalar>& geometry) {
   using std::cos;
   using std::sin;
-  internal::check_finite_vector(q, "q_leg");
+  check_all_finite(q, "hlip: input 'q_leg'");
   const Scalar L1 = geometry.thigh_length, L2 = geometry.shank_length;
   const Vector3<Scalar> r(-L1 * sin(q(2)) - L2 * sin(q(2) + q(3)), Scalar(0),
                           -L1 * cos(q(2)) - L2 * cos(q(2) + q(3)));
@@ -163,18 +163,18 @@ LegIkResultTpl<Scalar> leg_inverse_kinematics(const Vector3<std::type_identity_t
   using std::atan2;
   using std::cos;
   using std::sin;
-  internal::check_finite_vector(d_T, "d_T");
-  internal::check_finite_vector(foot_x_T, "foot_x_T");
+  check_all_finite(d_T, "hlip: input 'd_T'");
+  check_all_finite(foot_x_T, "hlip: input 'foot_x_T'");
   geometry.validate();
   const Scalar x_norm = foot_x_T.norm();
-  if (!(x_norm > Scalar(0))) throw Error("hlip: leg IK foot_x_T must be nonzero");
+  if (!(x_norm > Scalar(0))) throw ConfigError("hlip: leg IK foot_x_T must be nonzero");
   const Vector3<Scalar> x_hat = foot_x_T / x_norm;
   const Scalar L1 = geometry.thigh_length, L2 = geometry.shank_length;
 
   LegIkResultTpl<Scalar> out;
   out.leg_length = d_T.norm();
   const auto fail = [&](const std::string& why) {
-    if (policy == IkFailurePolicy::kThrow) throw Error("hlip: leg IK failed: " + why);
+    if (policy == IkFailurePolicy::kThrow) throw NumericalError("hlip: leg IK failed: " + why);
     out.status = IkStatus::kFailed;
     out.q.setZero();
     return out;

@@ -123,9 +123,9 @@ std::pair<FootPoseTpl<Scalar>, FootPoseTpl<Scalar>> foot_poses_from_configuratio
     const LegGeometryTpl<Scalar>& geometry, const Scalar& quaternion_tolerance = Scalar(1e-4)) {
   using std::abs;
   CIMPC_CHECK_SIZE(q.size(), layout.nq, "q");
-  internal::check_finite_vector(q, "q");
+  check_all_finite(q, "hlip: input 'q'");
   const Quaternion4<Scalar> quat = q.template segment<4>(BodyLayout::kQuaternionQ);
-  CIMPC_CHECK(abs(quat.norm() - Scalar(1)) <= quaternion_tolerance,
+  CIMPC_CHECK_AS(ConfigError, abs(quat.norm() - Scalar(1)) <= quaternion_tolerance,
               "hlip: base quaternion of q is not unit (norm " << quat.norm() << ")");
   const Matrix3<Scalar> R_WB = internal::quaternion_to_rotation(Quaternion4<Scalar>(quat.normalized()));
   const Vector3<Scalar> p_WB = q.template segment<3>(BodyLayout::kBasePositionQ);
@@ -145,9 +145,9 @@ template <typename Scalar>
 Vector3<Scalar> static_com_position(const Eigen::Ref<const VectorX<std::type_identity_t<Scalar>>>& q,
                                     const BodyLayout& layout, const LegGeometryTpl<Scalar>& geometry) {
   CIMPC_CHECK_SIZE(q.size(), layout.nq, "q");
-  internal::check_finite_vector(q, "q");
+  check_all_finite(q, "hlip: input 'q'");
   const Quaternion4<Scalar> quat = q.template segment<4>(BodyLayout::kQuaternionQ);
-  CIMPC_CHECK(quat.norm() > Scalar(0), "hlip: base quaternion of q is zero");
+  CIMPC_CHECK_AS(NumericalError, quat.norm() > Scalar(0), "hlip: base quaternion of q is zero");
   return q.template segment<3>(BodyLayout::kBasePositionQ) +
          internal::quaternion_to_rotation(Quaternion4<Scalar>(quat.normalized())) *
              geometry.static_com_T;
@@ -353,7 +353,7 @@ std::vector<VectorX<Scalar>> finite_difference_velocities(const std::vector<Vect
                                                           const Scalar& dt) {
   const std::size_t n = q.size();
   const Eigen::Index nq = n > 0 ? q.front().size() : BodyLayout::kBaseQ;
-  CIMPC_CHECK(nq >= BodyLayout::kBaseQ, "hlip: finite differences need a floating base, got nq = " << nq);
+  CIMPC_CHECK_AS(DimensionError, nq >= BodyLayout::kBaseQ, "hlip: finite differences need a floating base, got nq = " << nq);
   const Eigen::Index joints = nq - BodyLayout::kBaseQ;
   std::vector<VectorX<Scalar>> v(n, VectorX<Scalar>::Zero(nq - 1));
   for (std::size_t k = 0; k + 1 < n; ++k) {
@@ -384,10 +384,10 @@ ReferenceTrajectoryTpl<Scalar> make_standing_reference(
     const ReferenceOptionsTpl<Scalar>& options, const BodyLayout& layout, const LegGeometryTpl<Scalar>& geometry,
     const Scalar& phase = Scalar(0)) {
   CIMPC_CHECK_SIZE(q_standing.size(), layout.nq, "q_standing");
-  internal::check_finite_vector(q_standing, "q_standing");
-  internal::check_finite(x0, "x0");
-  internal::check_finite(y0, "y0");
-  internal::check_finite(yaw_stance, "yaw_stance");
+  check_all_finite(q_standing, "hlip: input 'q_standing'");
+  check_finite(x0, "hlip: input 'x0'");
+  check_finite(y0, "hlip: input 'y0'");
+  check_finite(yaw_stance, "hlip: input 'yaw_stance'");
   if (options.num_intervals < 1) throw ConfigError("hlip: reference needs num_intervals >= 1");
   if (!(options.dt > Scalar(0))) throw ConfigError("hlip: reference dt must be positive");
 
@@ -519,8 +519,8 @@ ReferenceTrajectoryTpl<Scalar> blend_references(const Scalar& alpha,
                                                 const ReferenceTrajectoryTpl<Scalar>& hlip,
                                                 const ReferenceTrajectoryTpl<Scalar>& standing,
                                                 const BodyLayout& layout) {
-  internal::check_finite(alpha, "alpha");
-  CIMPC_CHECK(alpha >= Scalar(0) && alpha <= Scalar(1), "hlip: alpha must be in [0, 1]");
+  check_finite(alpha, "hlip: input 'alpha'");
+  CIMPC_CHECK_AS(ConfigError, alpha >= Scalar(0) && alpha <= Scalar(1), "hlip: alpha must be in [0, 1]");
   CIMPC_CHECK_SIZE(hlip.q.size(), standing.q.size(), "hlip.q");
   CIMPC_CHECK_SIZE(hlip.v.size(), standing.v.size(), "hlip.v");
   ReferenceTrajectoryTpl<Scalar> out = standing;
@@ -608,8 +608,8 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   params.layout.validate();
   CIMPC_CHECK_SIZE(measured.q.size(), params.layout.nq, "measured.q");
   CIMPC_CHECK_SIZE(measured.v.size(), params.layout.nv, "measured.v");
-  internal::check_finite_vector(measured.q, "measured.q");
-  internal::check_finite_vector(measured.v, "measured.v");
+  check_all_finite(measured.q, "hlip: input 'measured.q'");
+  check_all_finite(measured.v, "hlip: input 'measured.v'");
   const ReferenceOptionsTpl<Scalar>& options = params.options;
   if (!(options.dt > Scalar(0))) throw ConfigError("hlip: reference dt must be positive");
   if (options.num_intervals < 1) throw ConfigError("hlip: reference needs num_intervals >= 1");

@@ -116,11 +116,11 @@ SwingSampleTpl<Scalar> swing_foot_trajectory(const Vector3<std::type_identity_t<
                                              const std::type_identity_t<Scalar>& phase,
                                              const std::type_identity_t<Scalar>& t_ssp,
                                              const SwingParametersTpl<Scalar>& params) {
-  internal::check_finite_vector(u0, "u0");
-  internal::check_finite_vector(uf, "uf");
-  internal::check_finite(phase, "phase");
-  internal::check_finite(params.apex_height, "params.apex_height");
-  internal::check_finite(params.ground_offset, "params.ground_offset");
+  check_all_finite(u0, "hlip: input 'u0'");
+  check_all_finite(uf, "hlip: input 'uf'");
+  check_finite(phase, "hlip: input 'phase'");
+  check_finite(params.apex_height, "hlip: input 'params.apex_height'");
+  check_finite(params.ground_offset, "hlip: input 'params.ground_offset'");
   if (!(t_ssp > Scalar(0))) throw ConfigError("hlip: swing t_ssp must be positive");
   Scalar s = phase / t_ssp;
   s = s < Scalar(0) ? Scalar(0) : (s > Scalar(1) ? Scalar(1) : s);

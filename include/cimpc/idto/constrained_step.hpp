@@ -35,15 +35,15 @@ class BandedConstraintJacobianTpl {
   BandedConstraintJacobianTpl(int num_row_blocks, int constraint_block_size, int num_col_blocks,
                               int block_size)
       : m_(num_row_blocks), nc_(constraint_block_size), n_(num_col_blocks), bs_(block_size) {
-    CIMPC_CHECK(num_col_blocks >= 2,
+    CIMPC_CHECK_AS(ConfigError, num_col_blocks >= 2,
                 "BandedConstraintJacobian: need num_col_blocks >= 2, got " << num_col_blocks);
-    CIMPC_CHECK(num_row_blocks >= 1 && num_row_blocks <= num_col_blocks - 1,
+    CIMPC_CHECK_AS(ConfigError, num_row_blocks >= 1 && num_row_blocks <= num_col_blocks - 1,
                 "BandedConstraintJacobian: num_row_blocks must be in [1, " << num_col_blocks - 1
                                                                            << "], got "
                                                                            << num_row_blocks);
-    CIMPC_CHECK(constraint_block_size >= 1,
+    CIMPC_CHECK_AS(ConfigError, constraint_block_size >= 1,
                 "BandedConstraintJacobian: constraint_block_size must be >= 1");
-    CIMPC_CHECK(block_size >= 1, "BandedConstraintJacobian: block_size must be >= 1");
+    CIMPC_CHECK_AS(ConfigError, block_size >= 1, "BandedConstraintJacobian: block_size must be >= 1");
     if constexpr (BlockSize != Eigen::Dynamic) {
       CIMPC_CHECK_SIZE(block_size, BlockSize, "BandedConstraintJacobian block_size");
     }
@@ -115,7 +115,7 @@ class BandedConstraintJacobianTpl {
 
  private:
   int check_index(int r) const {
-    CIMPC_CHECK(r >= 0 && r < m_,
+    CIMPC_CHECK_AS(DimensionError, r >= 0 && r < m_,
                 "BandedConstraintJacobian: row block " << r << " outside [0, " << m_ << ")");
     return r;
   }
@@ -207,7 +207,7 @@ class ConstrainedStepTpl {
         residual_lambda_(num_constraint_blocks * constraint_block_size) {
     // validates m, nc, n, bs with the Jacobian's own checks
     const Jacobian shape(num_constraint_blocks, constraint_block_size, num_blocks, block_size);
-    CIMPC_CHECK(parameters.kkt_regularization >= Scalar(0) && parameters.refinement_steps >= 0,
+    CIMPC_CHECK_AS(ConfigError, parameters.kkt_regularization >= Scalar(0) && parameters.refinement_steps >= 0,
                 "ConstrainedStepParameters: kkt_regularization and refinement_steps must be >= 0");
     if (parameters.method == ConstrainedStepMethod::kSchurComplement) {
       const int num_constraints = m_ * nc_;

@@ -39,9 +39,9 @@ class PentaDiagonalMatrixTpl {
   /// @param block_size     size of each square block (must equal BlockSize when fixed), >= 1
   PentaDiagonalMatrixTpl(int num_block_rows, int block_size)
       : num_block_rows_(num_block_rows), block_size_(block_size) {
-    CIMPC_CHECK(num_block_rows >= 1,
+    CIMPC_CHECK_AS(ConfigError, num_block_rows >= 1,
                 "PentaDiagonalMatrix: num_block_rows must be >= 1, got " << num_block_rows);
-    CIMPC_CHECK(block_size >= 1, "PentaDiagonalMatrix: block_size must be >= 1, got " << block_size);
+    CIMPC_CHECK_AS(ConfigError, block_size >= 1, "PentaDiagonalMatrix: block_size must be >= 1, got " << block_size);
     if constexpr (BlockSize != Eigen::Dynamic) {
       CIMPC_CHECK_SIZE(block_size, BlockSize, "PentaDiagonalMatrix block_size");
     }
@@ -171,7 +171,7 @@ class PentaDiagonalMatrixTpl {
 
   /// Block H(i, j) for |i - j| <= 2 as a value (upper blocks transposed); for assembly helpers.
   BlockMatrix block(int i, int j) const {
-    CIMPC_CHECK(std::abs(i - j) <= 2 && i >= 0 && j >= 0 && i < num_block_rows_ &&
+    CIMPC_CHECK_AS(ConfigError, std::abs(i - j) <= 2 && i >= 0 && j >= 0 && i < num_block_rows_ &&
                     j < num_block_rows_,
                 "PentaDiagonalMatrix::block: (" << i << ", " << j << ") is outside the band");
     if (i == j) return C_[i];
@@ -192,7 +192,7 @@ class PentaDiagonalMatrixTpl {
   }
 
   int check_index(int i) const {
-    CIMPC_CHECK(i >= 0 && i < num_block_rows_,
+    CIMPC_CHECK_AS(DimensionError, i >= 0 && i < num_block_rows_,
                 "PentaDiagonalMatrix: block index " << i << " outside [0, " << num_block_rows_
                                                     << ")");
     return i;

@@ -47,13 +47,13 @@ template <typename Scalar, int BlockSize>
 PentaDiagonalSolverTpl<Scalar, BlockSize>::PentaDiagonalSolverTpl(int num_block_rows,
                                                                   int block_size, int num_negative)
     : num_block_rows_(num_block_rows), block_size_(block_size), num_negative_(num_negative) {
-  CIMPC_CHECK(num_block_rows >= 1,
+  CIMPC_CHECK_AS(ConfigError, num_block_rows >= 1,
               "PentaDiagonalSolver: num_block_rows must be >= 1, got " << num_block_rows);
-  CIMPC_CHECK(block_size >= 1, "PentaDiagonalSolver: block_size must be >= 1, got " << block_size);
+  CIMPC_CHECK_AS(ConfigError, block_size >= 1, "PentaDiagonalSolver: block_size must be >= 1, got " << block_size);
   if constexpr (BlockSize != Eigen::Dynamic) {
     CIMPC_CHECK_SIZE(block_size, BlockSize, "PentaDiagonalSolver block_size");
   }
-  CIMPC_CHECK(num_negative >= 0 && num_negative <= block_size,
+  CIMPC_CHECK_AS(ConfigError, num_negative >= 0 && num_negative <= block_size,
               "PentaDiagonalSolver: num_negative must be in [0, " << block_size << "], got "
                                                                  << num_negative);
   const BlockMatrix zero = BlockMatrix::Zero(block_size, block_size);
@@ -65,7 +65,7 @@ PentaDiagonalSolverTpl<Scalar, BlockSize>::PentaDiagonalSolverTpl(int num_block_
 template <typename Scalar, int BlockSize>
 Eigen::ComputationInfo PentaDiagonalSolverTpl<Scalar, BlockSize>::compute(const Matrix& H,
                                                                           Scalar mu) {
-  CIMPC_CHECK(mu >= Scalar(0) && Eigen::numext::isfinite(mu),
+  CIMPC_CHECK_AS(ConfigError, mu >= Scalar(0) && Eigen::numext::isfinite(mu),
               "PentaDiagonalSolver::compute: damping must be finite and >= 0, got " << mu);
   num_attempts_ = 1;
   return factorize(H, mu);
@@ -74,7 +74,7 @@ Eigen::ComputationInfo PentaDiagonalSolverTpl<Scalar, BlockSize>::compute(const 
 template <typename Scalar, int BlockSize>
 Eigen::ComputationInfo PentaDiagonalSolverTpl<Scalar, BlockSize>::compute_with_damping(
     const Matrix& H, const Damping& damping) {
-  CIMPC_CHECK(damping.initial_relative > Scalar(0) && damping.growth > Scalar(1) &&
+  CIMPC_CHECK_AS(ConfigError, damping.initial_relative > Scalar(0) && damping.growth > Scalar(1) &&
                   damping.max_attempts >= 0,
               "FactorizationDamping: need initial_relative > 0, growth > 1, max_attempts >= 0");
   num_attempts_ = 1;

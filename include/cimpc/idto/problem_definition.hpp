@@ -58,8 +58,8 @@ using ProblemDefinition = ProblemDefinitionTpl<double>;
 template <typename Scalar>
 void set_linear_nominal(const ModelTpl<Scalar>& model, ProblemDefinitionTpl<Scalar>& problem,
                         ConstRefVectorX<Scalar> q_start, ConstRefVectorX<Scalar> q_end) {
-  CIMPC_CHECK(problem.num_steps >= 1, "set_linear_nominal: num_steps must be >= 1");
-  CIMPC_CHECK(problem.time_step > Scalar(0), "set_linear_nominal: time_step must be > 0");
+  CIMPC_CHECK_AS(ConfigError, problem.num_steps >= 1, "set_linear_nominal: num_steps must be >= 1");
+  CIMPC_CHECK_AS(ConfigError, problem.time_step > Scalar(0), "set_linear_nominal: time_step must be > 0");
   const VectorX<Scalar> delta = difference(model, q_start, q_end);
   const int N = problem.num_steps;
   problem.q_nom.assign(N + 1, VectorX<Scalar>(model.nq));
@@ -75,7 +75,7 @@ template <typename Scalar>
 void check_weight(const VectorX<Scalar>& w, int nv, const char* name) {
   CIMPC_CHECK_SIZE(w.size(), nv, name);
   for (Eigen::Index i = 0; i < w.size(); ++i) {
-    const double value = cimpc::internal::value_of(w[i]);
+    const double value = cimpc::value_of(w[i]);
     if (!std::isfinite(value)) {
       throw NumericalError(std::string("ProblemDefinition: '") + name + "' entry " +
                            std::to_string(i) + " is not finite");
@@ -97,7 +97,7 @@ void ProblemDefinitionTpl<Scalar>::validate(const ModelTpl<Scalar>& model) const
     throw ConfigError("ProblemDefinition: 'num_steps' (N) = " + std::to_string(num_steps) +
                       ", must be >= 1");
   }
-  const double dt = cimpc::internal::value_of(time_step);
+  const double dt = cimpc::value_of(time_step);
   if (!std::isfinite(dt) || dt <= 0.0) {
     std::ostringstream what;
     what << "ProblemDefinition: 'time_step' (dt) = " << dt << ", must be > 0 and finite";

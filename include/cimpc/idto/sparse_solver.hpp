@@ -125,9 +125,9 @@ class SparseSolver {
   /// Numeric factorization of A + mu I; A must have the analyzed pattern.
   Eigen::ComputationInfo factorize(const Eigen::SparseMatrix<double>& A, double mu = 0.0) {
     check_square_compressed(A);
-    CIMPC_CHECK(factor_ != nullptr, "SparseSolver::factorize: call analyze_pattern first");
-    CIMPC_CHECK(same_pattern(A), "SparseSolver::factorize: pattern differs from the analyzed one");
-    CIMPC_CHECK(mu >= 0.0 && std::isfinite(mu), "SparseSolver: damping must be finite and >= 0");
+    CIMPC_CHECK_AS(LogicError, factor_ != nullptr, "SparseSolver::factorize: call analyze_pattern first");
+    CIMPC_CHECK_AS(LogicError, same_pattern(A), "SparseSolver::factorize: pattern differs from the analyzed one");
+    CIMPC_CHECK_AS(ConfigError, mu >= 0.0 && std::isfinite(mu), "SparseSolver: damping must be finite and >= 0");
     // CHOLMOD does not test for NaN; a non-finite input is reported here
     const Eigen::Map<const Eigen::VectorXd> values(A.valuePtr(), A.nonZeros());
     mu_ = mu;
@@ -185,7 +185,7 @@ class SparseSolver {
 
   /// Overwrites X (rows n, any columns, column-major) with (A + mu I)^{-1} X.
   void solve_in_place(Eigen::Ref<Eigen::MatrixXd> X) {
-    CIMPC_CHECK(factor_ != nullptr, "SparseSolver::solve: nothing factorized");
+    CIMPC_CHECK_AS(LogicError, factor_ != nullptr, "SparseSolver::solve: nothing factorized");
     CIMPC_CHECK_SIZE(X.rows(), static_cast<long>(factor_->n), "right-hand side rows");
     if (info_ != Eigen::Success) {
       throw NumericalError("SparseSolver::solve: no successful factorization");
@@ -264,7 +264,7 @@ class SparseSolver {
 
   static void check_square_compressed(const Eigen::SparseMatrix<double>& A) {
     CIMPC_CHECK_SIZE(A.cols(), A.rows(), "A columns");
-    CIMPC_CHECK(A.isCompressed(), "SparseSolver: A must be compressed (call makeCompressed())");
+    CIMPC_CHECK_AS(LogicError, A.isCompressed(), "SparseSolver: A must be compressed (call makeCompressed())");
   }
 
   void release_factor() {

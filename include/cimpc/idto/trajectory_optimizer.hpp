@@ -304,10 +304,10 @@ void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scala
                           RefVectorX<Scalar> v_out, RefVectorX<Scalar> tau_out) {
   using std::floor;
   const int N = static_cast<int>(solution.tau.size());
-  CIMPC_CHECK(N >= 1 && static_cast<int>(solution.q.size()) == N + 1 &&
+  CIMPC_CHECK_AS(ConfigError, N >= 1 && static_cast<int>(solution.q.size()) == N + 1 &&
                   static_cast<int>(solution.v.size()) == N + 1,
               "interpolate_solution: the solution is empty or inconsistent");
-  CIMPC_CHECK(time_step > Scalar(0), "interpolate_solution: time_step must be > 0");
+  CIMPC_CHECK_AS(ConfigError, time_step > Scalar(0), "interpolate_solution: time_step must be > 0");
   CIMPC_CHECK_SIZE(q_out.size(), model.nq, "q_out");
   CIMPC_CHECK_SIZE(v_out.size(), model.nv, "v_out");
   CIMPC_CHECK_SIZE(tau_out.size(), model.nv, "tau_out");

@@ -93,7 +93,7 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
       radius_(parameters.trust_region_initial) {
   problem_.validate(model_);
   parameters_.validate();
-  CIMPC_CHECK(nv_ >= 1, "TrajectoryOptimizer: the model has no degrees of freedom");
+  CIMPC_CHECK_AS(ConfigError, nv_ >= 1, "TrajectoryOptimizer: the model has no degrees of freedom");
   for (int b = 1; b < model_.nbodies; ++b) {
     if (model_.joint_type[b] == JointType::kFree) free_iv_.push_back(model_.idx_v[b]);
   }

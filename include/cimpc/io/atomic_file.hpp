@@ -19,13 +19,13 @@ inline void write_file_atomically(const std::string& path, const std::string& te
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + path + "'");
+    if (!out) throw IoError("cannot write '" + path + "'");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.close();
     if (!out) {
       std::error_code ignored;
       std::filesystem::remove(tmp, ignored);
-      throw Error("cannot write '" + path + "' (write failed: disk full or file too large?)");
+      throw IoError("cannot write '" + path + "' (write failed: disk full or file too large?)");
     }
   }
   std::error_code ec;
@@ -33,7 +33,7 @@ inline void write_file_atomically(const std::string& path, const std::string& te
   if (ec) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
-    throw Error("cannot write '" + path + "': " + ec.message());
+    throw IoError("cannot write '" + path + "': " + ec.message());
   }
 }
 

@@ -52,7 +52,7 @@ inline BipedDescription read_biped_description(const YamlNode& root) {
   d.name = top.get<std::string>("name", "");
   d.leg_ik = top.get_enum<LegIk>("leg_ik", {{"closed_form", LegIk::kClosedForm}, {"numeric", LegIk::kNumeric}},
                                  LegIk::kClosedForm);
-  if (top.has("urdf")) d.urdf = cimpc::internal::trajopt::resolve_path(root.file(), top.get<std::string>("urdf"));
+  if (top.has("urdf")) d.urdf = cimpc::io::internal::trajopt::resolve_path(root.file(), top.get<std::string>("urdf"));
   const YamlMap legs = top.at("legs").as_map({"left", "right"});
   std::optional<YamlMap> arms;
   if (top.has("arms")) arms = top.at("arms").as_map({"left", "right"});

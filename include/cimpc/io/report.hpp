@@ -177,18 +177,18 @@ inline std::string fixed(double x, int decimals) {
 inline std::string read_bundle(const ReportOptions& options) {
   if (!options.bundle_source.empty()) return options.bundle_source;
   if (options.bundle_path.empty())
-    throw Error("report: no page bundle given (ReportOptions::bundle_path or bundle_source)");
+    throw ConfigError("report: no page bundle given (ReportOptions::bundle_path or bundle_source)");
   std::error_code ec;
   if (std::filesystem::is_directory(options.bundle_path, ec))
-    throw Error("report: the page bundle '" + options.bundle_path + "' is a directory");
+    throw IoError("report: the page bundle '" + options.bundle_path + "' is a directory");
   std::ifstream in(options.bundle_path, std::ios::binary);
   if (!in) {
-    throw Error("report: cannot read the page bundle '" + options.bundle_path +
+    throw IoError("report: cannot read the page bundle '" + options.bundle_path +
                 "' (built by tools/report/build.sh, run by scripts/setup.sh; needs node and npm)");
   }
   std::ostringstream text;
   text << in.rdbuf();
-  if (text.str().empty()) throw Error("report: the page bundle '" + options.bundle_path + "' is empty");
+  if (text.str().empty()) throw IoError("report: the page bundle '" + options.bundle_path + "' is empty");
   return text.str();
 }
 
@@ -205,18 +205,18 @@ inline nlohmann::json replay_json(const Model& model, const Environment& environ
   using internal::report::quaternion;
   using internal::report::rounded;
   using internal::report::vec3;
-  if (t.empty()) throw Error("report: the replay has no frames");
+  if (t.empty()) throw ConfigError("report: the replay has no frames");
   if (q.size() != t.size() || forces.size() != t.size())
-    throw Error("report: " + std::to_string(t.size()) + " frame times, " + std::to_string(q.size()) +
+    throw DimensionError("report: " + std::to_string(t.size()) + " frame times, " + std::to_string(q.size()) +
                 " configurations and " + std::to_string(forces.size()) + " force rows");
-  if (model.nbodies < 2) throw Error("report: the model has no bodies");
+  if (model.nbodies < 2) throw ConfigError("report: the model has no bodies");
   const int ns = static_cast<int>(model.contact_spheres.size());
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (q[k].size() != model.nq || static_cast<int>(forces[k].size()) != ns) {
       std::ostringstream what;
       what << "report: frame " << k << " (t = " << t[k] << ") has " << q[k].size() << " positions and "
            << forces[k].size() << " contact forces, the model " << model.nq << " and " << ns;
-      throw Error(what.str());
+      throw DimensionError(what.str());
     }
   }
   const int nb = model.nbodies - 1;  // bodies 1..nbodies-1 are points 0..nb-1
@@ -335,8 +335,8 @@ inline nlohmann::json trajopt_report_json(const Model& model, const Environment&
   using internal::report::fixed;
   using internal::report::plot;
   using internal::report::series;
-  if (!(time_step > 0) || !std::isfinite(time_step)) throw Error("report: time_step must be > 0");
-  if (solution.q.empty()) throw Error("report: the solution has no knots");
+  if (!(time_step > 0) || !std::isfinite(time_step)) throw ConfigError("report: time_step must be > 0");
+  if (solution.q.empty()) throw ConfigError("report: the solution has no knots");
   const int d = options.decimals;
   const int ns = static_cast<int>(model.contact_spheres.size());
   const std::size_t knots = solution.q.size();
@@ -345,7 +345,7 @@ inline nlohmann::json trajopt_report_json(const Model& model, const Environment&
   std::vector<std::vector<Eigen::Vector3d>> forces(knots, std::vector<Eigen::Vector3d>(ns, Eigen::Vector3d::Zero()));
   if (!solution.contact_forces.empty()) {
     if (solution.contact_forces.size() != knots)
-      throw Error("report: the solution has " + std::to_string(solution.contact_forces.size()) +
+      throw DimensionError("report: the solution has " + std::to_string(solution.contact_forces.size()) +
                   " rows of contact forces for " + std::to_string(knots) + " knots");
     forces = solution.contact_forces;
   }

@@ -9,6 +9,8 @@
 #include <system_error>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/io/atomic_file.hpp"
@@ -51,7 +53,7 @@ inline std::vector<std::string> coordinate_names(const Model& model, bool q) {
 
 }  // namespace cimpc::io
 
-namespace cimpc::internal::trajopt_output {
+namespace cimpc::io::internal::trajopt_output {
 
 // 17 significant digits: the CSV reads back to the same doubles
 inline std::string number(double x) {
@@ -60,8 +62,6 @@ inline std::string number(double x) {
   std::snprintf(buffer, sizeof(buffer), "%.17g", x);
   return buffer;
 }
-
-inline std::string json_number(double x) { return std::isfinite(x) ? number(x) : "null"; }
 
 inline std::string csv_text(const std::vector<std::string>& header, const std::vector<Eigen::VectorXd>& rows,
                             double dt) {
@@ -77,7 +77,7 @@ inline std::string csv_text(const std::vector<std::string>& header, const std::v
   return out.str();
 }
 
-}  // namespace cimpc::internal::trajopt_output
+}  // namespace cimpc::io::internal::trajopt_output
 
 namespace cimpc::io {
 
@@ -85,11 +85,11 @@ namespace cimpc::io {
 /// @throws cimpc::Error when a file cannot be written
 inline void write_trajopt_output(const std::string& dir, const Model& model, double time_step,
                                  const idto::Solution& solution, const idto::SolverStats& stats) {
-  namespace out = cimpc::internal::trajopt_output;
+  namespace out = cimpc::io::internal::trajopt_output;
   const std::filesystem::path folder(dir);
   std::error_code error;
   std::filesystem::create_directories(folder, error);
-  if (error) throw Error(dir + ": cannot create the output folder (" + error.message() + ")");
+  if (error) throw IoError(dir + ": cannot create the output folder (" + error.message() + ")");
 
   // every file's text first; then all of them written whole, or none (docs/reliability.md)
   std::vector<std::pair<std::string, std::string>> files;
@@ -110,47 +110,40 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
     files.emplace_back("contact_forces.csv", out::csv_text(header, rows, time_step));
   }
 
-  std::ostringstream json;
-  const auto n = out::json_number;
-  json << "{\n"
-       << "  \"converged\": " << (stats.status == idto::ExitStatus::kConverged ? "true" : "false")
-       << ",\n"
-       << "  \"exit_status\": \"" << idto::to_string(stats.status) << "\",\n"
-       << "  \"reason\": \"";
-  for (const char* c = stats.reason; c && *c; ++c) {
-    if (*c == '"' || *c == '\\') json << '\\';
-    if (static_cast<unsigned char>(*c) >= 0x20) json << *c;
+  // stats.json through the one JSON writer (nlohmann): a non-finite number is written as null
+  nlohmann::ordered_json stats_json;
+  stats_json["converged"] = stats.status == idto::ExitStatus::kConverged;
+  stats_json["exit_status"] = idto::to_string(stats.status);
+  stats_json["reason"] = stats.reason ? stats.reason : "";
+  stats_json["iterations"] = stats.num_iterations;
+  stats_json["initial_cost"] = stats.initial_cost;
+  stats_json["final_cost"] = stats.final_cost;
+  stats_json["max_constraint_violation"] = stats.max_constraint_violation;
+  stats_json["solve_ms"] = stats.solve_time_ms;
+  nlohmann::ordered_json history = nlohmann::ordered_json::array();
+  for (const idto::IterationStats& it : stats.iterations) {
+    nlohmann::ordered_json row;
+    row["iteration"] = it.iteration;
+    row["cost"] = it.cost;
+    row["gradient_norm"] = it.gradient_norm;
+    row["trust_ratio"] = it.trust_ratio;
+    row["trust_region_radius"] = it.trust_region_radius;
+    row["step_norm"] = it.step_norm;
+    row["constraint_violation"] = it.constraint_violation;
+    row["accepted"] = it.accepted;
+    row["time_ms"] = {{"derivatives", it.time_derivatives_ms}, {"assembly", it.time_assembly_ms},
+                      {"factorization", it.time_factorization_ms}, {"step", it.time_step_ms},
+                      {"other", it.time_other_ms}, {"total", it.time_total_ms}};
+    history.push_back(std::move(row));
   }
-  json << "\",\n"
-       << "  \"iterations\": " << stats.num_iterations << ",\n"
-       << "  \"initial_cost\": " << n(stats.initial_cost) << ",\n"
-       << "  \"final_cost\": " << n(stats.final_cost) << ",\n"
-       << "  \"max_constraint_violation\": " << n(stats.max_constraint_violation) << ",\n"
-       << "  \"solve_ms\": " << n(stats.solve_time_ms) << ",\n"
-       << "  \"history\": [";
-  for (std::size_t i = 0; i < stats.iterations.size(); ++i) {
-    const idto::IterationStats& it = stats.iterations[i];
-    json << (i ? ",\n" : "\n") << "    {\"iteration\": " << it.iteration
-         << ", \"cost\": " << n(it.cost) << ", \"gradient_norm\": " << n(it.gradient_norm)
-         << ", \"trust_ratio\": " << n(it.trust_ratio)
-         << ", \"trust_region_radius\": " << n(it.trust_region_radius)
-         << ", \"step_norm\": " << n(it.step_norm)
-         << ", \"constraint_violation\": " << n(it.constraint_violation)
-         << ", \"accepted\": " << (it.accepted ? "true" : "false")
-         << ", \"time_ms\": {\"derivatives\": " << n(it.time_derivatives_ms)
-         << ", \"assembly\": " << n(it.time_assembly_ms)
-         << ", \"factorization\": " << n(it.time_factorization_ms)
-         << ", \"step\": " << n(it.time_step_ms) << ", \"other\": " << n(it.time_other_ms)
-         << ", \"total\": " << n(it.time_total_ms) << "}}";
-  }
-  json << (stats.iterations.empty() ? "]\n" : "\n  ]\n") << "}\n";
-  files.emplace_back("stats.json", json.str());
+  stats_json["history"] = std::move(history);
+  files.emplace_back("stats.json", stats_json.dump(2) + "\n");
 
   // an earlier solve's files go first (a problem without contact leaves no contact_forces.csv
   // of another), then each is written whole; on a failure the ones written are removed
   for (const char* name : {"q.csv", "v.csv", "tau.csv", "contact_forces.csv", "stats.json"}) {
     std::filesystem::remove(folder / name, error);
-    if (error) throw Error((folder / name).string() + ": cannot remove the earlier output (" + error.message() + ")");
+    if (error) throw IoError((folder / name).string() + ": cannot remove the earlier output (" + error.message() + ")");
   }
   std::size_t written = 0;
   try {

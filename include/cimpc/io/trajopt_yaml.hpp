@@ -43,7 +43,7 @@ struct TrajoptConfig {
 
 }  // namespace cimpc::io
 
-namespace cimpc::internal::trajopt {
+namespace cimpc::io::internal::trajopt {
 
 using io::YamlMap;
 using io::YamlNode;
@@ -199,7 +199,7 @@ inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefi
   }
 }
 
-}  // namespace cimpc::internal::trajopt
+}  // namespace cimpc::io::internal::trajopt
 
 namespace cimpc::io {
 
@@ -207,7 +207,7 @@ namespace cimpc::io {
 /// by name, contact parameters under 'contact'), then validates. Shared by every config file
 /// that embeds solver settings. @throws cimpc::YamlError naming file, line and key
 inline void read_solver_parameters(const YamlNode& node, idto::SolverParameters& solver) {
-  ::cimpc::internal::trajopt::read_solver(
+  ::cimpc::io::internal::trajopt::read_solver(
       node.as_map({"method", "derivatives", "max_iterations", "max_linesearch_iterations",
                    "armijo_c", "trust_region_initial", "trust_region_max", "scaling",
                    "scaling_method", "equality_constraints", "check_convergence",
@@ -221,7 +221,7 @@ inline void read_solver_parameters(const YamlNode& node, idto::SolverParameters&
 /// folder). @throws cimpc::YamlError naming file, line and key; URDF errors are reported as
 /// YamlError at the 'urdf' key with the URDF loader's message.
 inline TrajoptConfig read_trajopt(const YamlNode& root) {
-  using namespace cimpc::internal::trajopt;
+  using namespace cimpc::io::internal::trajopt;
   const YamlMap top = root.as_map({"urdf", "floating_base", "environment", "problem", "solver",
                                    "initial_guess"});
   TrajoptConfig config;

@@ -54,7 +54,7 @@ inline Model load_urdf(const std::string& path, const UrdfOptions& options = {})
 
 }  // namespace cimpc::io
 
-namespace cimpc::internal::urdf {
+namespace cimpc::io::internal::urdf {
 
 /// Relative tolerance of the triangle inequality on principal moments, enough for tensors
 /// printed with six significant digits.
@@ -603,15 +603,15 @@ class Builder {
   Model model_;
 };
 
-}  // namespace cimpc::internal::urdf
+}  // namespace cimpc::io::internal::urdf
 
 namespace cimpc::io {
 
 inline Model load_urdf_string(const std::string& xml, const UrdfOptions& options,
                               const std::string& source_name) {
-  const ::cimpc::internal::urdf::Reporter rep(source_name);
-  const ::cimpc::internal::urdf::Document doc = ::cimpc::internal::urdf::parse_document(rep, xml);
-  return ::cimpc::internal::urdf::Builder(rep, doc, options).build();
+  const ::cimpc::io::internal::urdf::Reporter rep(source_name);
+  const ::cimpc::io::internal::urdf::Document doc = ::cimpc::io::internal::urdf::parse_document(rep, xml);
+  return ::cimpc::io::internal::urdf::Builder(rep, doc, options).build();
 }
 
 inline Model load_urdf(const std::string& path, const UrdfOptions& options) {

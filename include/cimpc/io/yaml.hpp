@@ -336,14 +336,14 @@ class YamlMap {
 }  // namespace cimpc::io
 
 // Not cimpc::io::internal: that name would hide cimpc::internal inside cimpc::io.
-namespace cimpc::internal::yaml {
+namespace cimpc::io::internal::yaml {
 
 template <typename T>
 struct IsFixedVector : std::false_type {};
 template <int N>
 struct IsFixedVector<Eigen::Matrix<double, N, 1>> : std::bool_constant<(N > 0)> {};
 
-}  // namespace cimpc::internal::yaml
+}  // namespace cimpc::io::internal::yaml
 
 namespace cimpc::io {
 
@@ -361,7 +361,7 @@ T YamlNode::as() const {
   } else if constexpr (std::is_same_v<T, Eigen::VectorXd>) {
     return as_vector(kAnySize);
   } else {
-    static_assert(cimpc::internal::yaml::IsFixedVector<T>::value,
+    static_assert(cimpc::io::internal::yaml::IsFixedVector<T>::value,
                   "YamlNode::as<T>: T must be double, int, bool, std::string, Eigen::VectorXd "
                   "or Eigen::Matrix<double, N, 1>");
     return T(as_vector(T::RowsAtCompileTime));

@@ -1,10 +1,12 @@
 #pragma once
 
+#include <numbers>
 #include <cmath>
 #include <random>
 #include <string>
 
 #include "cimpc/core/assert.hpp"
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/multibody/data.hpp"
 #include "cimpc/multibody/model.hpp"
@@ -37,27 +39,6 @@ constexpr double quaternion_norm_tolerance() {
   return sizeof(Scalar) <= 4 ? 1e-5 : 1e-6;
 }
 
-namespace internal {
-
-template <typename Scalar>
-double value_of(const Scalar& x) {
-  if constexpr (std::is_arithmetic_v<Scalar>) {
-    return static_cast<double>(x);
-  } else {
-    return static_cast<double>(x.value());
-  }
-}
-
-template <typename Derived>
-bool all_finite(const Eigen::MatrixBase<Derived>& x) {
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double value = value_of(x.coeff(i));
-    if (!std::isfinite(value)) return false;
-  }
-  return true;
-}
-
-}  // namespace internal
 
 /// Throws DimensionError on a wrong size, NumericalError on NaN/inf, Error on a non-unit
 /// base quaternion; `name` is the argument's name in the message.
@@ -65,13 +46,13 @@ template <typename Scalar>
 void check_configuration(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q,
                          const char* name = "q") {
   CIMPC_CHECK_SIZE(q.size(), model.nq, name);
-  if (!internal::all_finite(q))
+  if (!all_finite(q))
     throw NumericalError(std::string("'") + name + "' contains NaN or infinite entries");
   for (int b = 1; b < model.nbodies; ++b) {
     if (model.joint_type[b] != JointType::kFree) continue;
-    const double norm = std::sqrt(internal::value_of(q.template segment<4>(model.idx_q[b]).squaredNorm()));
+    const double norm = std::sqrt(value_of(q.template segment<4>(model.idx_q[b]).squaredNorm()));
     if (std::abs(norm - 1.0) > quaternion_norm_tolerance<Scalar>())
-      throw Error(std::string("'") + name + "': quaternion of joint '" + model.joint_names[b] +
+      throw ConfigError(std::string("'") + name + "': quaternion of joint '" + model.joint_names[b] +
                   "' has norm " + std::to_string(norm) + ", expected 1 (normalize it first)");
   }
 }
@@ -80,7 +61,7 @@ void check_configuration(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> 
 template <typename Scalar, typename Derived>
 void check_vector(const Eigen::MatrixBase<Derived>& x, int expected_size, const char* name) {
   CIMPC_CHECK_SIZE(x.size(), expected_size, name);
-  if (!internal::all_finite(x))
+  if (!all_finite(x))
     throw NumericalError(std::string("'") + name + "' contains NaN or infinite entries");
 }
 
@@ -102,7 +83,7 @@ void normalize(const ModelTpl<Scalar>& model, RefVectorX<Scalar> q) {
     if (model.joint_type[b] != JointType::kFree) continue;
     auto quat = q.template segment<4>(model.idx_q[b]);
     const Scalar norm = sqrt(quat.squaredNorm());
-    CIMPC_CHECK(internal::value_of(norm) > 1e-12 && std::isfinite(internal::value_of(norm)),
+    CIMPC_CHECK_AS(NumericalError, value_of(norm) > 1e-12 && std::isfinite(value_of(norm)),
                 "normalize: quaternion of joint '" << model.joint_names[b] << "' is degenerate");
     quat /= norm;
   }
@@ -183,11 +164,11 @@ VectorX<Scalar> random_configuration(const ModelTpl<Scalar>& model, Generator& r
       for (int k = 0; k < 4; ++k) q[iq + k] = Scalar(quat[k]);
       for (int k = 0; k < 3; ++k) q[iq + 4 + k] = Scalar(2.0 * unit(rng) - 1.0);
     } else {
-      double lo = internal::value_of(model.lower_position_limit[iq]);
-      double hi = internal::value_of(model.upper_position_limit[iq]);
+      double lo = value_of(model.lower_position_limit[iq]);
+      double hi = value_of(model.upper_position_limit[iq]);
       if (!std::isfinite(lo) || !std::isfinite(hi)) {
-        lo = -M_PI;
-        hi = M_PI;
+        lo = -std::numbers::pi;
+        hi = std::numbers::pi;
       }
       q[iq] = Scalar(lo + (hi - lo) * unit(rng));
     }

@@ -83,24 +83,24 @@ struct ModelTpl {
                const std::string& body_name, const InertiaTpl<Scalar>& body_inertia,
                const JointLimitsTpl<Scalar>& limits = JointLimitsTpl<Scalar>()) {
     using std::sqrt;
-    CIMPC_CHECK(parent_body >= 0 && parent_body < nbodies,
+    CIMPC_CHECK_AS(DimensionError, parent_body >= 0 && parent_body < nbodies,
                 "add_body: parent index " << parent_body << " out of range for joint '"
                                           << joint_name << "'");
-    CIMPC_CHECK(type != JointType::kFixed,
+    CIMPC_CHECK_AS(ConfigError, type != JointType::kFixed,
                 "add_body: fixed joint '" << joint_name << "' must be merged into its parent");
-    CIMPC_CHECK(type != JointType::kFree || parent_body == 0,
+    CIMPC_CHECK_AS(ConfigError, type != JointType::kFree || parent_body == 0,
                 "add_body: free joint '" << joint_name << "' must connect a body to the world");
     Vector3<Scalar> unit_axis = axis_in;
     if (type != JointType::kFree) {
       const Scalar norm = sqrt(axis_in.squaredNorm());
-      CIMPC_CHECK(norm > Scalar(1e-12), "add_body: zero axis for joint '" << joint_name << "'");
+      CIMPC_CHECK_AS(ConfigError, norm > Scalar(1e-12), "add_body: zero axis for joint '" << joint_name << "'");
       unit_axis = axis_in / norm;
     }
-    CIMPC_CHECK(body_inertia.mass >= Scalar(0),
+    CIMPC_CHECK_AS(ConfigError, body_inertia.mass >= Scalar(0),
                 "add_body: negative mass for body '" << body_name << "'");
-    CIMPC_CHECK(find_body(body_name) < 0, "add_body: duplicate body name '" << body_name << "'");
+    CIMPC_CHECK_AS(ConfigError, find_body(body_name) < 0, "add_body: duplicate body name '" << body_name << "'");
     // keep depth-first numbering: a new body must extend the last open subtree
-    CIMPC_CHECK(is_depth_first_parent(parent_body),
+    CIMPC_CHECK_AS(ConfigError, is_depth_first_parent(parent_body),
                 "add_body: body '" << body_name
                                    << "' breaks depth-first order; add subtrees one at a time");
 
@@ -143,14 +143,14 @@ struct ModelTpl {
   /// Rigidly attach extra inertia (a merged fixed child) to a body; X_BC is the child's pose.
   void merge_inertia(int body, const InertiaTpl<Scalar>& child_inertia,
                      const TransformTpl<Scalar>& X_BC) {
-    CIMPC_CHECK(body > 0 && body < nbodies, "merge_inertia: body index " << body);
+    CIMPC_CHECK_AS(DimensionError, body > 0 && body < nbodies, "merge_inertia: body index " << body);
     inertia[body] = inertia[body] + child_inertia.transformed(X_BC);
   }
 
   /// Add a named frame on a body. Returns its index.
   int add_frame(const std::string& frame_name, int body, const TransformTpl<Scalar>& X_BF) {
-    CIMPC_CHECK(body >= 0 && body < nbodies, "add_frame: body index " << body);
-    CIMPC_CHECK(find_frame(frame_name) < 0, "add_frame: duplicate frame name '" << frame_name
+    CIMPC_CHECK_AS(DimensionError, body >= 0 && body < nbodies, "add_frame: body index " << body);
+    CIMPC_CHECK_AS(ConfigError, find_frame(frame_name) < 0, "add_frame: duplicate frame name '" << frame_name
                                                                                << "'");
     frames.push_back(FrameTpl<Scalar>{frame_name, body, X_BF});
     return static_cast<int>(frames.size()) - 1;
@@ -158,8 +158,8 @@ struct ModelTpl {
 
   int add_contact_sphere(const std::string& sphere_name, int body, const Vector3<Scalar>& p_BC,
                          const Scalar& radius) {
-    CIMPC_CHECK(body >= 0 && body < nbodies, "add_contact_sphere: body index " << body);
-    CIMPC_CHECK(radius > Scalar(0), "add_contact_sphere: non-positive radius for '"
+    CIMPC_CHECK_AS(DimensionError, body >= 0 && body < nbodies, "add_contact_sphere: body index " << body);
+    CIMPC_CHECK_AS(ConfigError, radius > Scalar(0), "add_contact_sphere: non-positive radius for '"
                                         << sphere_name << "'");
     contact_spheres.push_back(ContactSphereTpl<Scalar>{sphere_name, body, p_BC, radius});
     return static_cast<int>(contact_spheres.size()) - 1;
@@ -167,8 +167,8 @@ struct ModelTpl {
 
   int add_contact_box(const std::string& box_name, int body, const TransformTpl<Scalar>& X_BO,
                       const Vector3<Scalar>& half_extents) {
-    CIMPC_CHECK(body >= 0 && body < nbodies, "add_contact_box: body index " << body);
-    CIMPC_CHECK((half_extents.array() > Scalar(0)).all(),
+    CIMPC_CHECK_AS(DimensionError, body >= 0 && body < nbodies, "add_contact_box: body index " << body);
+    CIMPC_CHECK_AS(ConfigError, (half_extents.array() > Scalar(0)).all(),
                 "add_contact_box: non-positive size for '" << box_name << "'");
     contact_boxes.push_back(ContactBoxTpl<Scalar>{box_name, body, X_BO, half_extents});
     return static_cast<int>(contact_boxes.size()) - 1;
@@ -185,17 +185,17 @@ struct ModelTpl {
   /// Like find_*, but throws cimpc::Error naming the missing item.
   int body_id(const std::string& body_name) const {
     const int id = find_body(body_name);
-    CIMPC_CHECK(id >= 0, "no body named '" << body_name << "'");
+    CIMPC_CHECK_AS(ConfigError, id >= 0, "no body named '" << body_name << "'");
     return id;
   }
   int joint_id(const std::string& joint_name) const {
     const int id = find_joint(joint_name);
-    CIMPC_CHECK(id >= 0, "no joint named '" << joint_name << "'");
+    CIMPC_CHECK_AS(ConfigError, id >= 0, "no joint named '" << joint_name << "'");
     return id;
   }
   int frame_id(const std::string& frame_name) const {
     const int id = find_frame(frame_name);
-    CIMPC_CHECK(id >= 0, "no frame named '" << frame_name << "'");
+    CIMPC_CHECK_AS(ConfigError, id >= 0, "no frame named '" << frame_name << "'");
     return id;
   }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cimpc/core/assert.hpp"
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/multibody/configuration.hpp"
@@ -33,10 +34,6 @@
 
 namespace cimpc {
 
-/// Read-only matrix argument; the scalar comes from the model (non-deduced here).
-template <typename Scalar>
-using ConstRefMatrixXLayout = const Eigen::Ref<const MatrixX<std::type_identity_t<Scalar>>>&;
-
 /// Foreign state layouts the converters know.
 enum class StateConvention { kMujoco, kPinocchio };
 
@@ -44,7 +41,6 @@ enum class StateConvention { kMujoco, kPinocchio };
 
 namespace cimpc::internal::layout {
 
-using cimpc::ConstRefMatrixXLayout;
 using cimpc::StateConvention;
 
 /// Rotation R_WB of the free joint of body b, read from q stored in `convention` (or in the
@@ -62,9 +58,9 @@ Matrix3<Scalar> free_joint_rotation(const ModelTpl<Scalar>& model, ConstRefVecto
   } else {
     wxyz << q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5];
   }
-  const double norm = std::sqrt(cimpc::internal::value_of(Scalar(wxyz.squaredNorm())));
+  const double norm = std::sqrt(cimpc::value_of(Scalar(wxyz.squaredNorm())));
   if (!std::isfinite(norm) || std::abs(norm - 1.0) > quaternion_norm_tolerance<Scalar>())
-    throw Error(std::string("'") + name + "': quaternion of joint '" + model.joint_names[b] +
+    throw ConfigError(std::string("'") + name + "': quaternion of joint '" + model.joint_names[b] +
                 "' has norm " + std::to_string(norm) + ", expected 1");
   return rotation_from_wxyz<Scalar>(wxyz);
 }
@@ -99,22 +95,6 @@ void free_from_other(StateConvention convention, const Matrix3<Scalar>& R,
   }
 }
 
-/// Entry-wise finiteness (cimpc::internal::all_finite needs linear access, which a strided
-/// Ref lacks).
-template <typename Scalar>
-bool matrix_finite(ConstRefMatrixXLayout<Scalar> A) {
-  for (Eigen::Index c = 0; c < A.cols(); ++c)
-    for (Eigen::Index r = 0; r < A.rows(); ++r)
-      if (!std::isfinite(cimpc::internal::value_of(A(r, c)))) return false;
-  return true;
-}
-
-template <typename Scalar>
-void check_finite(ConstRefVectorX<Scalar> x, const char* name) {
-  if (!cimpc::internal::all_finite(x))
-    throw NumericalError(std::string("'") + name + "' contains NaN or infinite entries");
-}
-
 /// Applies T (forward) or T^T (backward) to a vector; q is in the layout given by cimpc_layout.
 template <typename Scalar>
 void transform_vector(const ModelTpl<Scalar>& model, StateConvention convention,
@@ -124,8 +104,8 @@ void transform_vector(const ModelTpl<Scalar>& model, StateConvention convention,
   CIMPC_CHECK_SIZE(q.size(), model.nq, "q");
   CIMPC_CHECK_SIZE(x.size(), model.nv, x_name);
   CIMPC_CHECK_SIZE(out.size(), model.nv, out_name);
-  check_finite<Scalar>(q, "q");
-  check_finite<Scalar>(x, x_name);
+  cimpc::check_all_finite(q, "'q'");
+  cimpc::check_all_finite(x, std::string("'") + x_name + "'");
   for (int b = 1; b < model.nbodies; ++b) {
     const int iv = model.idx_v[b];
     if (model.joint_type[b] != JointType::kFree) {
@@ -147,15 +127,15 @@ void transform_vector(const ModelTpl<Scalar>& model, StateConvention convention,
 template <typename Scalar>
 void transform_square(const ModelTpl<Scalar>& model, StateConvention convention,
                       ConstRefVectorX<Scalar> q, bool q_in_cimpc_layout,
-                      ConstRefMatrixXLayout<Scalar> M, RefMatrixX<Scalar> out,
+                      ConstRefMatrixX<Scalar> M, RefMatrixX<Scalar> out,
                       bool forward) {
   CIMPC_CHECK_SIZE(q.size(), model.nq, "q");
   CIMPC_CHECK_SIZE(M.rows(), model.nv, "M (rows)");
   CIMPC_CHECK_SIZE(M.cols(), model.nv, "M (cols)");
   CIMPC_CHECK_SIZE(out.rows(), model.nv, "M_out (rows)");
   CIMPC_CHECK_SIZE(out.cols(), model.nv, "M_out (cols)");
-  check_finite<Scalar>(q, "q");
-  if (!matrix_finite<Scalar>(M)) throw NumericalError("'M' contains NaN or infinite entries");
+  cimpc::check_all_finite(q, "'q'");
+  cimpc::check_all_finite(M, "'M'");
   out = M;
   for (int b = 1; b < model.nbodies; ++b) {
     if (model.joint_type[b] != JointType::kFree) continue;
@@ -185,14 +165,14 @@ void transform_square(const ModelTpl<Scalar>& model, StateConvention convention,
 template <typename Scalar>
 void transform_jacobian(const ModelTpl<Scalar>& model, StateConvention convention,
                         ConstRefVectorX<Scalar> q, bool q_in_cimpc_layout,
-                        ConstRefMatrixXLayout<Scalar> J, RefMatrixX<Scalar> out,
+                        ConstRefMatrixX<Scalar> J, RefMatrixX<Scalar> out,
                         bool forward) {
   CIMPC_CHECK_SIZE(q.size(), model.nq, "q");
   CIMPC_CHECK_SIZE(J.cols(), model.nv, "J (cols)");
   CIMPC_CHECK_SIZE(out.rows(), J.rows(), "J_out (rows)");
   CIMPC_CHECK_SIZE(out.cols(), model.nv, "J_out (cols)");
-  check_finite<Scalar>(q, "q");
-  if (!matrix_finite<Scalar>(J)) throw NumericalError("'J' contains NaN or infinite entries");
+  cimpc::check_all_finite(q, "'q'");
+  cimpc::check_all_finite(J, "'J'");
   out = J;
   for (int b = 1; b < model.nbodies; ++b) {
     if (model.joint_type[b] != JointType::kFree) continue;
@@ -217,7 +197,7 @@ void q_to_other(const ModelTpl<Scalar>& model, StateConvention convention,
                 ConstRefVectorX<Scalar> q, RefVectorX<Scalar> q_other) {
   CIMPC_CHECK_SIZE(q.size(), model.nq, "q");
   CIMPC_CHECK_SIZE(q_other.size(), model.nq, "q_out");
-  check_finite<Scalar>(q, "q");
+  cimpc::check_all_finite(q, "'q'");
   for (int b = 1; b < model.nbodies; ++b) {
     const int iq = model.idx_q[b];
     if (model.joint_type[b] != JointType::kFree) {
@@ -242,7 +222,7 @@ void q_from_other(const ModelTpl<Scalar>& model, StateConvention convention,
                   ConstRefVectorX<Scalar> q_other, RefVectorX<Scalar> q) {
   CIMPC_CHECK_SIZE(q_other.size(), model.nq, "q_in");
   CIMPC_CHECK_SIZE(q.size(), model.nq, "q");
-  check_finite<Scalar>(q_other, "q_in");
+  cimpc::check_all_finite(q_other, "'q_in'");
   for (int b = 1; b < model.nbodies; ++b) {
     const int iq = model.idx_q[b];
     if (model.joint_type[b] != JointType::kFree) {
@@ -332,28 +312,28 @@ void tau_from_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q_mj
 /// cimpc mass matrix -> MuJoCo's (mj_fullM): M_mj = T M T^T (nv x nv each).
 template <typename Scalar>
 void mass_matrix_to_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q,
-                           ConstRefMatrixXLayout<Scalar> M, RefMatrixX<Scalar> M_mj) {
+                           ConstRefMatrixX<Scalar> M, RefMatrixX<Scalar> M_mj) {
   cimpc::internal::layout::transform_square(model, StateConvention::kMujoco, q, true, M, M_mj, true);
 }
 
 /// MuJoCo mass matrix -> cimpc's: M = T^T M_mj T.
 template <typename Scalar>
 void mass_matrix_from_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q_mj,
-                             ConstRefMatrixXLayout<Scalar> M_mj, RefMatrixX<Scalar> M) {
+                             ConstRefMatrixX<Scalar> M_mj, RefMatrixX<Scalar> M) {
   cimpc::internal::layout::transform_square(model, StateConvention::kMujoco, q_mj, false, M_mj, M, false);
 }
 
 /// cimpc Jacobian (k x nv, J v = quantity) -> MuJoCo's (mj_jac; J_mj v_mj = J v): J_mj = J T^T.
 template <typename Scalar>
 void jacobian_to_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q,
-                        ConstRefMatrixXLayout<Scalar> J, RefMatrixX<Scalar> J_mj) {
+                        ConstRefMatrixX<Scalar> J, RefMatrixX<Scalar> J_mj) {
   cimpc::internal::layout::transform_jacobian(model, StateConvention::kMujoco, q, true, J, J_mj, true);
 }
 
 /// MuJoCo Jacobian -> cimpc's: J = J_mj T.
 template <typename Scalar>
 void jacobian_from_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q_mj,
-                          ConstRefMatrixXLayout<Scalar> J_mj, RefMatrixX<Scalar> J) {
+                          ConstRefMatrixX<Scalar> J_mj, RefMatrixX<Scalar> J) {
   cimpc::internal::layout::transform_jacobian(model, StateConvention::kMujoco, q_mj, false, J_mj, J, false);
 }
 
@@ -415,7 +395,7 @@ VectorX<Scalar> tau_from_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<S
 }
 template <typename Scalar>
 MatrixX<Scalar> mass_matrix_to_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q,
-                                      ConstRefMatrixXLayout<Scalar> M) {
+                                      ConstRefMatrixX<Scalar> M) {
   MatrixX<Scalar> out(model.nv, model.nv);
   mass_matrix_to_mujoco(model, q, M, out);
   return out;
@@ -423,21 +403,21 @@ MatrixX<Scalar> mass_matrix_to_mujoco(const ModelTpl<Scalar>& model, ConstRefVec
 template <typename Scalar>
 MatrixX<Scalar> mass_matrix_from_mujoco(const ModelTpl<Scalar>& model,
                                         ConstRefVectorX<Scalar> q_mj,
-                                        ConstRefMatrixXLayout<Scalar> M_mj) {
+                                        ConstRefMatrixX<Scalar> M_mj) {
   MatrixX<Scalar> out(model.nv, model.nv);
   mass_matrix_from_mujoco(model, q_mj, M_mj, out);
   return out;
 }
 template <typename Scalar>
 MatrixX<Scalar> jacobian_from_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q_mj,
-                                     ConstRefMatrixXLayout<Scalar> J_mj) {
+                                     ConstRefMatrixX<Scalar> J_mj) {
   MatrixX<Scalar> out(J_mj.rows(), model.nv);
   jacobian_from_mujoco(model, q_mj, J_mj, out);
   return out;
 }
 template <typename Scalar>
 MatrixX<Scalar> jacobian_to_mujoco(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q,
-                                   ConstRefMatrixXLayout<Scalar> J) {
+                                   ConstRefMatrixX<Scalar> J) {
   MatrixX<Scalar> out(J.rows(), model.nv);
   jacobian_to_mujoco(model, q, J, out);
   return out;
@@ -530,7 +510,7 @@ VectorX<Scalar> tau_from_pinocchio(const ModelTpl<Scalar>& model, ConstRefVector
 /// M_pin = T M T^T.
 template <typename Scalar>
 MatrixX<Scalar> mass_matrix_to_pinocchio(const ModelTpl<Scalar>& model, ConstRefVectorX<Scalar> q,
-                                         ConstRefMatrixXLayout<Scalar> M) {
+                                         ConstRefMatrixX<Scalar> M) {
   MatrixX<Scalar> out(model.nv, model.nv);
   cimpc::internal::layout::transform_square(model, StateConvention::kPinocchio, q, true, M, out, true);
   return out;
@@ -538,7 +518,7 @@ MatrixX<Scalar> mass_matrix_to_pinocchio(const ModelTpl<Scalar>& model, ConstRef
 template <typename Scalar>
 MatrixX<Scalar> mass_matrix_from_pinocchio(const ModelTpl<Scalar>& model,
                                            ConstRefVectorX<Scalar> q_pin,
-                                           ConstRefMatrixXLayout<Scalar> M_pin) {
+                                           ConstRefMatrixX<Scalar> M_pin) {
   MatrixX<Scalar> out(model.nv, model.nv);
   cimpc::internal::layout::transform_square(model, StateConvention::kPinocchio, q_pin, false, M_pin, out, false);
   return out;

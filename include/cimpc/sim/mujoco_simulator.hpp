@@ -95,7 +95,7 @@ class XmlWriter {
 /// Actuator a drives the a-th non-free joint: force = ctrl + b0 + b1 q + b2 v, clamped to the
 /// effort limit (the PD and feed-forward, set every step).
 inline std::string mjcf(const Model& model, const Environment& env, const SimulatorParameters& p) {
-  CIMPC_CHECK(model.contact_boxes.empty(),
+  CIMPC_CHECK_AS(ConfigError, model.contact_boxes.empty(),
               "MuJoCo simulator: robot contact boxes are not supported (model has "
                   << model.contact_boxes.size() << "); use contact spheres");
   const MujocoParameters& mj = p.mujoco;
@@ -135,14 +135,14 @@ inline std::string mjcf(const Model& model, const Environment& env, const Simula
   std::vector<std::vector<int>> spheres_of(static_cast<std::size_t>(model.nbodies));
   for (int s = 0; s < static_cast<int>(model.contact_spheres.size()); ++s)
     spheres_of[static_cast<std::size_t>(model.contact_spheres[s].body)].push_back(s);
-  CIMPC_CHECK(spheres_of[0].empty(), "MuJoCo simulator: a contact sphere on the world body");
+  CIMPC_CHECK_AS(ConfigError, spheres_of[0].empty(), "MuJoCo simulator: a contact sphere on the world body");
   const auto write_body = [&](auto&& self, int b, int depth) -> void {
     const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
     const auto& X = model.X_PJ[b];
     o << indent << "<body name=\"" << XmlWriter::escape(model.body_names[b]) << "\" pos=\""
       << w.vec(X.p) << "\" quat=\"" << w.quat(X.R) << "\">\n";
     const auto& I = model.inertia[b];
-    CIMPC_CHECK(I.mass > 0, "MuJoCo simulator: body '" << model.body_names[b]
+    CIMPC_CHECK_AS(ConfigError, I.mass > 0, "MuJoCo simulator: body '" << model.body_names[b]
                                                        << "' has no mass; MuJoCo needs a mass on "
                                                           "every moving body");
     const auto& J = I.rotational;
@@ -154,7 +154,7 @@ inline std::string mjcf(const Model& model, const Environment& env, const Simula
     const int iv = model.idx_v[b], iq = model.idx_q[b];
     const double damping = p.joint_damping ? model.damping[iv] : 0.0;
     if (model.joint_type[b] == JointType::kFree) {
-      CIMPC_CHECK(X.p.norm() == 0 && X.R.isIdentity(0),
+      CIMPC_CHECK_AS(ConfigError, X.p.norm() == 0 && X.R.isIdentity(0),
                   "MuJoCo simulator: the free joint '" << model.joint_names[b]
                                                        << "' must sit at the world origin");
       o << indent << "  <freejoint name=\"" << jname << "\"/>\n";
@@ -202,9 +202,9 @@ inline mjModel* compile(const std::string& xml) {
   mj_defaultVFS(vfs.get());
   const char* name = "cimpc_model.xml";
   const int size = static_cast<int>(xml.size());
-  CIMPC_CHECK(mj_makeEmptyFileVFS(vfs.get(), name, size) == 0, "MuJoCo: cannot make a virtual file");
+  CIMPC_CHECK_AS(Error, mj_makeEmptyFileVFS(vfs.get(), name, size) == 0, "MuJoCo: cannot make a virtual file");
   const int index = mj_findFileVFS(vfs.get(), name);
-  CIMPC_CHECK(index >= 0, "MuJoCo: virtual file not found");
+  CIMPC_CHECK_AS(Error, index >= 0, "MuJoCo: virtual file not found");
   std::memcpy(vfs->filedata[index], xml.data(), xml.size());
   char error[1024] = "";
   mjModel* m = nullptr;
@@ -235,7 +235,7 @@ class MujocoSimulator final : public SimulatorInterface {
     std::call_once(handler, [] { mju_user_error = internal::mujoco::throw_on_error; });
     m_.reset(internal::mujoco::compile(internal::mujoco::mjcf(model_, environment, params_)));
     d_.reset(mj_makeData(m_.get()));
-    CIMPC_CHECK(d_ != nullptr, "MuJoCo: mj_makeData failed");
+    CIMPC_CHECK_AS(Error, d_ != nullptr, "MuJoCo: mj_makeData failed");
     q_ = neutral(model_);
     v_ = Eigen::VectorXd::Zero(model_.nv);
     applied_ = Eigen::VectorXd::Zero(model_.nv);
@@ -331,23 +331,23 @@ class MujocoSimulator final : public SimulatorInterface {
 
   void map_model() {
     const mjModel& m = *m_;
-    CIMPC_CHECK(m.nq == model_.nq && m.nv == model_.nv && m.nbody == model_.nbodies,
+    CIMPC_CHECK_AS(LogicError, m.nq == model_.nq && m.nv == model_.nv && m.nbody == model_.nbodies,
                 "MuJoCo compiled nq " << m.nq << ", nv " << m.nv << ", " << m.nbody
                                       << " bodies; cimpc has " << model_.nq << ", " << model_.nv
                                       << ", " << model_.nbodies);
     for (int b = 1; b < model_.nbodies; ++b) {
       const int j = b - 1;  // one joint per body, in body order
-      CIMPC_CHECK(m.jnt_bodyid[j] == b && m.jnt_qposadr[j] == model_.idx_q[b] &&
+      CIMPC_CHECK_AS(LogicError, m.jnt_bodyid[j] == b && m.jnt_qposadr[j] == model_.idx_q[b] &&
                       m.jnt_dofadr[j] == model_.idx_v[b],
                   "MuJoCo numbers joint '" << model_.joint_names[b] << "' differently");
       if (model_.joint_type[b] != JointType::kFree)
         actuated_.push_back(Actuated{model_.idx_q[b], model_.idx_v[b]});
     }
-    CIMPC_CHECK(m.nu == static_cast<int>(actuated_.size()), "MuJoCo has " << m.nu << " actuators");
+    CIMPC_CHECK_AS(LogicError, m.nu == static_cast<int>(actuated_.size()), "MuJoCo has " << m.nu << " actuators");
     sphere_of_geom_.assign(static_cast<std::size_t>(m.ngeom), -1);
     for (int s = 0; s < static_cast<int>(model_.contact_spheres.size()); ++s) {
       const int g = mj_name2id(m_.get(), mjOBJ_GEOM, model_.contact_spheres[s].name.c_str());
-      CIMPC_CHECK(g >= 0, "MuJoCo has no geom for sphere '" << model_.contact_spheres[s].name << "'");
+      CIMPC_CHECK_AS(LogicError, g >= 0, "MuJoCo has no geom for sphere '" << model_.contact_spheres[s].name << "'");
       sphere_of_geom_[static_cast<std::size_t>(g)] = s;
     }
   }
@@ -358,7 +358,7 @@ class MujocoSimulator final : public SimulatorInterface {
     const mjModel& m = *m_;
     for (int b = 1; b < model_.nbodies; ++b) {
       const double mass = model_.inertia[b].mass;
-      CIMPC_CHECK(std::abs(m.body_mass[b] - mass) <= 1e-12 * std::max(1.0, mass),
+      CIMPC_CHECK_AS(LogicError, std::abs(m.body_mass[b] - mass) <= 1e-12 * std::max(1.0, mass),
                   "MuJoCo mass of '" << model_.body_names[b] << "' is " << m.body_mass[b]
                                      << " kg, cimpc's " << mass << " kg");
     }
@@ -373,7 +373,7 @@ class MujocoSimulator final : public SimulatorInterface {
     crba(model_, data_, q);
     const double scale = std::max(1.0, data_.M.cwiseAbs().maxCoeff());
     const double error = (M - data_.M).cwiseAbs().maxCoeff();
-    CIMPC_CHECK(error <= 1e-9 * scale, "MuJoCo's mass matrix differs from cimpc's by " << error);
+    CIMPC_CHECK_AS(LogicError, error <= 1e-9 * scale, "MuJoCo's mass matrix differs from cimpc's by " << error);
     forward_kinematics(model_, data_, q);
     for (int g = 0; g < m.ngeom; ++g) {
       const int s = sphere_of_geom_[static_cast<std::size_t>(g)];
@@ -381,7 +381,7 @@ class MujocoSimulator final : public SimulatorInterface {
       const auto& sphere = model_.contact_spheres[static_cast<std::size_t>(s)];
       const Eigen::Vector3d c = data_.X_WB[sphere.body].act_point(sphere.p_BC);
       const Eigen::Vector3d c_mj(d_->geom_xpos[3 * g], d_->geom_xpos[3 * g + 1], d_->geom_xpos[3 * g + 2]);
-      CIMPC_CHECK((c - c_mj).norm() <= 1e-9,
+      CIMPC_CHECK_AS(LogicError, (c - c_mj).norm() <= 1e-9,
                   "MuJoCo places sphere '" << sphere.name << "' " << (c - c_mj).norm() << " m away");
     }
   }
@@ -408,7 +408,7 @@ class MujocoSimulator final : public SimulatorInterface {
     for (int i = 0; i < model_.nv; ++i) v_mj_[i] = d_->qvel[i];
     cimpc::q_from_mujoco(model_, q_mj_, q_);
     cimpc::v_from_mujoco(model_, q_mj_, v_mj_, v_);
-    if (!cimpc::internal::all_finite(q_) || !cimpc::internal::all_finite(v_)) {
+    if (!cimpc::all_finite(q_) || !cimpc::all_finite(v_)) {
       std::ostringstream msg;
       msg << "simulator (MuJoCo): state became non-finite at t = " << time_ << " s";
       throw SimulationError(msg.str());

@@ -140,7 +140,7 @@ class Simulator final : public SimulatorInterface {
     normalize(model_, q_next_);
     q_.swap(q_next_);
     time_ += dt;
-    if (!cimpc::internal::all_finite(q_) || !cimpc::internal::all_finite(v_)) {
+    if (!cimpc::all_finite(q_) || !cimpc::all_finite(v_)) {
       std::ostringstream msg;
       msg << "simulator: state became non-finite at t = " << time_ << " s";
       throw SimulationError(msg.str());
