@@ -22,6 +22,7 @@
 //   valgrind --tool=callgrind --toggle-collect='*measured_solve*' cimpc_bench_idto ...
 // counts exactly the timed work; divide by the calls of measured_solve.
 
+#include <numbers>
 #include <algorithm>
 #include <cmath>
 
@@ -47,7 +48,7 @@ idto::ProblemDefinition walking_problem(int N, double dt) {
   p.v_init = Eigen::VectorXd::Zero(24);
   // walking-like nominal: q_nom(t) = q0 + gait offsets, v_nom = finite differences of q_nom
   const Model& model = bench::achilles().model;
-  const double omega = 2 * M_PI / 0.8, speed = 0.4;
+  const double omega = 2 * std::numbers::pi / 0.8, speed = 0.4;
   const auto nominal = [&](double time) {
     Eigen::VectorXd q = p.q_init;
     const double s = std::sin(omega * time), c = std::cos(omega * time);
@@ -185,7 +186,7 @@ void BM_MpcSolveConstrained(benchmark::State& state) {
   run_generic(state, 3, idto::DerivativeMethod::kAnalytic);
 }
 void BM_MpcSolve(benchmark::State& state) {
-  run_mpc(state, control::MpcParameters::paper_defaults().iterations);
+  run_mpc(state, control::MpcParameters::paper_defaults().solver.max_iterations);
 }
 
 }  // namespace

@@ -114,7 +114,7 @@ inline double round_to(double x, int decimals) {
 inline Json outcome_json(const control::RunResult& run) {
   return Json{{"success", !run.summary.fell}, {"fell", run.summary.fell},
               {"fall_time", run.summary.fell ? Json(round_to(run.summary.duration_s, 3)) : Json(nullptr)},
-              {"cause", run.summary.failure}};
+              {"fall_cause", control::fall_cause_name(run.summary.fall_cause)}, {"cause", run.summary.failure}};
 }
 
 

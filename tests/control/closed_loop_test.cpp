@@ -1,3 +1,4 @@
+#include <numbers>
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -145,7 +146,7 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
   CHECK(file.simulator.friction_coefficient == code.simulator.friction_coefficient);
   CHECK(file.mpc.num_steps == code.mpc.num_steps);
   CHECK(file.mpc.time_step == code.mpc.time_step);
-  CHECK(file.mpc.iterations == code.mpc.iterations);
+  CHECK(file.mpc.solver.max_iterations == code.mpc.solver.max_iterations);
   CHECK(file.mpc.replan_period == code.mpc.replan_period);
   const control::Biped& a = test::achilles_biped();
   const control::MpcParameters::Weights wf = file.mpc.weights(a.model, a.description);
@@ -243,7 +244,6 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   }
   // a partial file changes only what it names
   const control::WalkerParameters p = read("mpc:\n  iterations: 5\nwalker:\n  plan_turns: false\n");
-  CHECK(p.mpc.iterations == 5);
   CHECK(p.mpc.solver.max_iterations == 5);
   CHECK_FALSE(p.plan_turns);
   CHECK(p.mpc.num_steps == 25);
@@ -256,7 +256,7 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   const control::Biped& a = test::achilles_biped();
   const control::MpcParameters::Weights w = second.mpc.weights(a.model, a.description);
   CHECK(w.Qf_v == 2.0 * w.Qv);
-  CHECK(second.mpc.iterations == 4);
+  CHECK(second.mpc.solver.max_iterations == 4);
 }
 
 TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[closed_loop]") {
@@ -360,7 +360,7 @@ TEST_CASE("closed loop: the metrics score v_x in the hold window and the replan 
   metrics.add_step(1.0, command, 0.0, v, contacts);
   v[3] = 0.0;
   v[4] = 0.2;  // heading 90 deg: v_x in that frame is the world v_y, error -0.3
-  metrics.add_step(1.5, command, M_PI / 2, v, contacts);
+  metrics.add_step(1.5, command, std::numbers::pi / 2, v, contacts);
   metrics.add_step(2.0, command, 0.0, v, contacts);  // the window is half-open
   CHECK(metrics.last_controller_ms() == 0.0);
   for (double ms : {5.0, 1.0, 4.0, 2.0, 3.0}) metrics.add_controller_time(ms);
@@ -441,4 +441,26 @@ TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop
   const control::RunResult clean = control::run_closed_loop(model, stand, control::ControllerKind::kProposed, params);
   CHECK(clean.summary.solver_failures == 0);
   CHECK(clean.summary.state_faults == 0);
+}
+
+TEST_CASE("closed loop: a fall is recorded with its cause", "[closed_loop][faults]") {
+  const control::Biped& biped = test::achilles_biped();
+  const control::WalkerParameters params = control::WalkerParameters::paper_defaults();
+  control::Scenario shove = control::make_scenario("stand");
+  shove.duration = 3.0;
+  shove.pushes = {control::Push{0.5, 0.2, Eigen::Vector3d(0.0, 2000.0, 0.0)}};  // 400 N s sideways
+  const control::RunResult run = control::run_closed_loop(biped, shove, control::ControllerKind::kHlip, params);
+  REQUIRE(run.summary.fell);
+  CHECK(run.summary.fall_cause == control::FallCause::kHeight);
+  CHECK_THAT(run.summary.failure, Catch::StartsWith("torso origin below"));
+  CHECK(run.summary.duration_s < shove.duration);
+  const nlohmann::ordered_json j = control::walk_summary_json("stand", "hlip", run.summary);
+  CHECK(j["fall_cause"] == "height");
+  // no fall, no cause
+  control::Scenario stand = control::make_scenario("stand");
+  stand.duration = 0.5;
+  const control::RunResult calm = control::run_closed_loop(biped, stand, control::ControllerKind::kHlip, params);
+  CHECK_FALSE(calm.summary.fell);
+  CHECK(calm.summary.fall_cause == control::FallCause::kNone);
+  CHECK(control::walk_summary_json("stand", "hlip", calm.summary)["fall_cause"] == "");
 }

@@ -2,6 +2,7 @@
 
 // A walking run in closed loop: scenario -> controller -> simulator, with its metrics.
 
+#include <numbers>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -148,11 +149,13 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
       simulator.step(tau_applied, &target);
     } catch (const NumericalError& e) {  // SimulationError: the simulator's numerical failure
       result.summary.fell = true;
+      result.summary.fall_cause = FallCause::kSimulator;
       result.summary.failure = e.what();
       break;
     }
     if (simulator.q()[hlip::BodyLayout::kBasePositionQ + 2] < params.fall_height) {
       result.summary.fell = true;
+      result.summary.fall_cause = FallCause::kHeight;
       result.summary.failure = "torso origin below " + std::to_string(params.fall_height) + " m";
       break;
     }
@@ -176,7 +179,7 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   Data data(model);
   forward_kinematics(model, data, simulator.q());
   const double yaw = internal::yaw_of(data.X_WB[1].R);
-  s.final_heading_error_deg = std::abs(std::remainder(yaw - heading, 2 * M_PI)) * 180.0 / M_PI;
+  s.final_heading_error_deg = std::abs(std::remainder(yaw - heading, 2 * std::numbers::pi)) * 180.0 / std::numbers::pi;
   return result;
 }
 

@@ -47,7 +47,7 @@ class HlipController final : public WalkingController {
         } else {
           ++solver_failures_;
         }
-      } catch (const Error&) {
+      } catch (const NumericalError&) {  // only numerical failures; another Error is a bug
         ++solver_failures_;
       }
     }

@@ -83,8 +83,8 @@ class MpcController final : public WalkingController {
     try {
       const hlip::WholeBodyReference& ref = planner_.plan(t, q, v, command, heading);
       solve(q_initial, v_initial, ref.reference.q, ref.reference.v, t);
-    } catch (const Error&) {
-      return false;
+    } catch (const NumericalError&) {  // a numerical failure of the reference or the solve;
+      return false;                     // any other Error is a bug and propagates
     }
     const auto finite = [](const std::vector<Eigen::VectorXd>& xs) {
       for (const Eigen::VectorXd& x : xs)
@@ -119,9 +119,7 @@ class MpcController final : public WalkingController {
       problem.R = weights_.R;
       problem.Qf_q = weights_.Qf_q;
       problem.Qf_v = weights_.Qf_v;
-      idto::SolverParameters solver = mpc_.solver;
-      solver.max_iterations = mpc_.iterations;
-      optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, solver);
+      optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, mpc_.solver);
     } else {
       optimizer_->set_initial_state(q, v);
       optimizer_->set_nominal(q_nom, v_nom);

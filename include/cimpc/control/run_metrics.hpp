@@ -36,11 +36,27 @@ struct ReplanRecord {
   int iterations = 0;
 };
 
+/// Why a run ended in a fall: the torso below fall_height, or the simulator's numerical failure
+/// (SimulationError). A controller's own failures are survived (solver_failures, state_faults),
+/// so they are never a cause; any other exception is a bug and leaves run_closed_loop.
+enum class FallCause { kNone, kHeight, kSimulator };
+
+/// "" (no fall), "height" or "simulator": the `fall_cause` of summary.json.
+inline const char* fall_cause_name(FallCause cause) {
+  switch (cause) {
+    case FallCause::kHeight: return "height";
+    case FallCause::kSimulator: return "simulator";
+    case FallCause::kNone: break;
+  }
+  return "";
+}
+
 /// What summary.json reports.
 struct RunSummary {
   std::string simulator = "builtin";  ///< the engine that ran it (sim::simulator_engine_name)
   bool fell = false;
-  std::string failure;  ///< why the run stopped early, empty otherwise
+  FallCause fall_cause = FallCause::kNone;
+  std::string failure;  ///< why the run stopped early, in words; empty otherwise
   double duration_s = 0;
   double distance_m = 0;
   double mean_abs_vx_error_hold = 0;

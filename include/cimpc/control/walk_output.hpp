@@ -55,7 +55,7 @@ inline std::vector<SummaryField> summary_fields(const control::RunSummary& s) {
 inline std::string format_summary_field(const std::vector<SummaryField>& fields, const std::string& key) {
   for (const SummaryField& f : fields)
     if (key == f.key) return io::internal::report::fixed(f.value, f.decimals);
-  throw Error("summary: no field '" + key + "'");
+  throw LogicError("summary: no field '" + key + "'");
 }
 
 /// summary.json as a JSON object: scenario, controller, simulator, fell, failure, hand_contact and the
@@ -67,6 +67,7 @@ inline nlohmann::ordered_json walk_summary_json(const std::string& scenario, con
   j["controller"] = controller;
   j["simulator"] = s.simulator;
   j["fell"] = s.fell;
+  j["fall_cause"] = fall_cause_name(s.fall_cause);
   j["failure"] = s.failure;
   j["hand_contact"] = s.hand_contact;
   for (const SummaryField& f : summary_fields(s)) {

@@ -35,8 +35,8 @@ inline ControllerKind parse_controller(const std::string& name) {
 struct MpcParameters {
   int num_steps = 25;            ///< N (the paper table's value; its code has 20)
   double time_step = 0.05;       ///< [s]
-  int iterations = 3;            ///< per solve
   double replan_period = 0.02;   ///< [s] of simulated time (50 Hz)
+  /// solver.max_iterations: the Gauss-Newton iterations per replan (walker YAML: mpc.iterations)
   idto::SolverParameters solver;
   /// running weights on q (base rotation vector, base position, joints), v and tau, by role
   JointValues Qq, Qv, R;
@@ -45,7 +45,7 @@ struct MpcParameters {
 
   static MpcParameters paper_defaults() {
     MpcParameters m;
-    m.solver.max_iterations = m.iterations;
+    m.solver.max_iterations = 3;  // per replan (paper Table I)
     m.solver.trust_region_initial = 10.0;
     m.solver.trust_region_max = 1e5;
     m.solver.scaling = true;

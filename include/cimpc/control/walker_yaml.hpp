@@ -20,7 +20,7 @@
 /// control::WalkerParameters::defaults(); unknown keys are errors naming the key. Schema in
 /// docs/walker.md.
 
-namespace cimpc::internal::walker_yaml {
+namespace cimpc::control::internal::walker_yaml {
 
 using io::YamlMap;
 using io::YamlNode;
@@ -179,7 +179,7 @@ inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
   // ... 50) and 50 iterations bound one replan to about 0.3 s on one core
   mpc.num_steps = ranged_int(m, "num_steps", mpc.num_steps, 1, 200);
   mpc.time_step = ranged(m, "time_step", mpc.time_step, {0, 1, true});
-  mpc.iterations = ranged_int(m, "iterations", mpc.iterations, 1, 50);
+  const int iterations = ranged_int(m, "iterations", mpc.solver.max_iterations, 1, 50);
   mpc.replan_period = ranged(m, "replan_period", mpc.replan_period, {0, 10, true});
   for (const auto& [key, w] : {std::pair{"Qq", &mpc.Qq}, std::pair{"Qv", &mpc.Qv}, std::pair{"R", &mpc.R}})
     if (auto n = m.find(key)) read_joint_values(*n, *w, {0, 1e9});
@@ -187,12 +187,12 @@ inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
   mpc.terminal_q_scaling = ranged(m, "Qf_q_scaling", mpc.terminal_q_scaling, {0, 1e6});
   mpc.terminal_v_scaling = ranged(m, "Qf_v_scaling", mpc.terminal_v_scaling, {0, 1e6});
   if (auto solver = m.find("solver")) {
-    // one number for one fact: the walker's iterations per replan are mpc.iterations
+    // one key for one fact: a walker file names the iterations per replan mpc.iterations
     if (solver->is_map() && solver->raw()["max_iterations"])
       YamlMap(*solver).fail("max_iterations", "is set by mpc.iterations in a walker file; remove it here");
     io::read_solver_parameters(*solver, mpc.solver);
   }
-  mpc.solver.max_iterations = mpc.iterations;
+  mpc.solver.max_iterations = iterations;
 }
 
 inline void read_hlip(const YamlMap& m, control::WalkerParameters& p) {
@@ -228,7 +228,7 @@ inline void read_hlip(const YamlMap& m, control::WalkerParameters& p) {
   b.rho2 = ranged(m, "blend_rho2", b.rho2, {-1e3, 1e3});
 }
 
-}  // namespace cimpc::internal::walker_yaml
+}  // namespace cimpc::control::internal::walker_yaml
 
 namespace cimpc::control {
 
@@ -237,7 +237,7 @@ namespace cimpc::control {
 /// @throws cimpc::YamlError naming file, line and key
 inline control::WalkerParameters read_walker_parameters(
     const io::YamlNode& root, control::WalkerParameters p = control::WalkerParameters::defaults()) {
-  using namespace cimpc::internal::walker_yaml;
+  using namespace cimpc::control::internal::walker_yaml;
   const YamlMap top = root.as_map({"reference_robot", "simulator", "pd", "mpc", "hlip", "walker"});
   if (auto n = top.find("reference_robot")) {
     const YamlMap r = n->as_map({"leg_length", "mass"});
