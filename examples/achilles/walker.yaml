@@ -85,7 +85,7 @@ mpc:                        # the CI-MPC (IDTO; paper Tables I, III; docs/method
 
 hlip:                       # reduced-order model and reference generator (HLIP block)
   t_ssp: 0.35               # [s] single-support duration (T_DSP = 0)
-  lagged_phase: true        # gait clock reads the previous tick's time (as coded, docs/method/hlip.md#phase)
+  # (the gait clock's lagged phase is a convention: see conventions below)
   gravity: 9.81
   z_apex: 0.06              # [m] swing apex height (cimpc: paper 0.08)
   z_foot_offset: 0.0        # [m]
@@ -103,6 +103,15 @@ hlip:                       # reduced-order model and reference generator (HLIP 
   wz_base_threshold_deg: 20
   blend_rho1: 10.0          # alpha(phi) = 0.5 tanh(rho1 (phi - rho2)) + 0.5 (cimpc: paper 5.0)
   blend_rho2: 0.3           # (cimpc: paper 0.5)
+
+conventions:                # the paper's code vs its alternatives (docs/method/hlip.md#as-coded-switches)
+  preset: cimpc             # paper_code: every switch as the paper's code has it
+  lagged_phase: true        # gait clock reads the previous tick's time (as coded)
+  base_height: as_coded     # or ankle_corrected
+  ik_failure: reuse_previous  # or clamp
+  arms: zero                # or standing
+  base_angular_velocity: base_reference  # or ik_quaternion (as coded: zero while turning)
+  blend_phi: as_coded       # or paper
 
 walker:                     # cimpc's additions to the paper's controller
   plan_turns: true          # footholds and base follow the yaw-rate command

@@ -166,7 +166,7 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
   const auto& h = file.reference.hlip;
   CHECK(h.hlip.t_ssp == code.reference.hlip.hlip.t_ssp);
   CHECK(file.gait.t_ssp == code.gait.t_ssp);
-  CHECK(file.gait.lagged_phase == code.gait.lagged_phase);
+  CHECK(file.conventions == code.conventions);
   CHECK(h.swing.apex_height == code.reference.hlip.swing.apex_height);
   CHECK(h.hip_bias == code.reference.hlip.hip_bias);
   CHECK(h.step_limits.ux_max == code.reference.hlip.step_limits.ux_max);
@@ -237,6 +237,9 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
        "walker.yaml:3: 'pd.kd.joints.left_elbow_pitch_joint' must be in [0, 1e+06], got -1"},
       {"mpc:\n  solver:\n    max_iterations: 4\n",
        "walker.yaml:3: 'mpc.solver.max_iterations' is set by mpc.iterations in a walker file"},
+      {"hlip:\n  lagged_phase: false\n", "walker.yaml:2: 'hlip.lagged_phase' is conventions.lagged_phase now"},
+      {"conventions:\n  preset: faithful\n", "'conventions.preset'"},
+      {"conventions:\n  arms: folded\n", "'conventions.arms'"},
   };
   for (const auto& [text, message] : out_of_range) {
     INFO(text);
@@ -247,8 +250,17 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   CHECK(p.mpc.solver.max_iterations == 5);
   CHECK_FALSE(p.plan_turns);
   CHECK(p.mpc.num_steps == 25);
-  CHECK(p.gait.lagged_phase);
-  CHECK_FALSE(read("hlip:\n  lagged_phase: false\n").gait.lagged_phase);
+  CHECK(p.conventions.lagged_phase);
+  CHECK_FALSE(read("conventions:\n  lagged_phase: false\n").conventions.lagged_phase);
+  // the presets, then any switch by name over them
+  CHECK(p.conventions == hlip::Conventions::cimpc_default());
+  CHECK(read("conventions:\n  preset: paper_code\n").conventions == hlip::Conventions::paper_code());
+  const hlip::Conventions mixed =
+      read("conventions:\n  preset: paper_code\n  base_height: ankle_corrected\n  blend_phi: paper\n").conventions;
+  CHECK(mixed.base_height == hlip::BaseHeightConvention::kAnkleCorrected);
+  CHECK(mixed.blend_phi == hlip::BlendPhiMode::kPaper);
+  CHECK(mixed.base_angular_velocity == hlip::BaseAngularVelocity::kFromIkQuaternion);
+  CHECK(hlip::Conventions::paper_code() != hlip::Conventions::cimpc_default());
   // an overlay keeps an earlier file's terminal scaling
   const control::WalkerParameters first = read("mpc:\n  Qf_v_scaling: 2.0\n");
   const control::WalkerParameters second =

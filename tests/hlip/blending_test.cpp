@@ -60,14 +60,14 @@ TEST_CASE("blending: as-coded phi, P diagonal and clip", "[blending]") {
 }
 
 TEST_CASE("blending: paper phi has a z0 term that keeps alpha near one", "[blending]") {
-  BlendParameters p;
-  p.mode = BlendPhiMode::kPaper;
+  const BlendParameters p;
+  const BlendPhiMode paper = BlendPhiMode::kPaper;
   const CommandLimits limits;
-  const double phi = blend_phi(0.0, 0.0, 0.0, 0.62, 0.0, 0.0, 0.3, limits, p);  // base yaw rate ignored
+  const double phi = blend_phi(0.0, 0.0, 0.0, 0.62, 0.0, 0.0, 0.3, limits, p, paper);  // base yaw rate ignored
   CHECK(phi == Approx(0.62 * 0.62 / (0.45 * 0.45)));
   CHECK(phi >= 1.0);
   CHECK(blend_alpha(phi, p.rho1, p.rho2) > 0.99);
-  CHECK(blend_phi(1.0, 0.3, 0.0, 0.62, 0.5, 0.4, 0.0, limits, p) > 2.0);  // no clip
+  CHECK(blend_phi(1.0, 0.3, 0.0, 0.62, 0.5, 0.4, 0.0, limits, p, paper) > 2.0);  // no clip
 }
 
 TEST_CASE("blending: non-finite inputs raise a named error", "[blending]") {

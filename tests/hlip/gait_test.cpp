@@ -16,7 +16,6 @@ struct Switch {
 
 std::vector<Switch> run_clock(bool lagged, double duration) {
   GaitParameters params;
-  params.lagged_phase = lagged;
   GaitClock clock;
   FootPose left, right;
   left.p_W << 0.0, 0.09, 0.0;
@@ -24,7 +23,7 @@ std::vector<Switch> run_clock(bool lagged, double duration) {
   std::vector<Switch> switches;
   for (int k = 0; k * 0.02 <= duration + 1e-12; ++k) {
     const double t = 0.02 * k;
-    clock = tick_gait_clock(clock, t, left, right, params);
+    clock = tick_gait_clock(clock, t, left, right, params, lagged);
     if (clock.switched && clock.step > 0) switches.push_back({t, clock.phase});
   }
   return switches;

@@ -33,7 +33,6 @@ RomRun simulate_rom(const HlipCommand& command, double duration, double average_
   const double period = 0.02;
   const Hlip3dParameters params;
   GaitParameters gait;
-  gait.lagged_phase = lagged;
   const double t_ssp = params.hlip.t_ssp;
   const double lambda = std::sqrt(9.81 / clip_command(command, params.command_limits).command.z0);
   const double lag = lagged ? period : 0.0;
@@ -71,7 +70,7 @@ RomRun simulate_rom(const HlipCommand& command, double duration, double average_
     const double t = k * period;
     const double heading = command.wz * t;
     feet[0].yaw = feet[1].yaw = heading;
-    clock = tick_gait_clock(clock, t, feet[0], feet[1], gait);
+    clock = tick_gait_clock(clock, t, feet[0], feet[1], gait, lagged);
     const HybridSolution plan = plan_horizon(clock, Vec3(p.x(), p.y(), command.z0),
                                              Vec3(v.x(), v.y(), 0.0), command, 20, 0.05, params);
     // the plan step that belongs to the physical step (the lagged clock can trail by one)

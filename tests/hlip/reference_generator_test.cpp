@@ -67,8 +67,8 @@ TEST_CASE("reference_generator: standing reference at zero command", "[reference
     CHECK(as_coded.v[static_cast<std::size_t>(k)].isZero());
   }
   // corrected height and standing arms reproduce q0 up to its 0.0062 rad base pitch
-  options.arms = ArmReference::kStanding;
-  options.base_height = BaseHeightConvention::kAnkleCorrected;
+  options.conventions.arms = ArmReference::kStanding;
+  options.conventions.base_height = BaseHeightConvention::kAnkleCorrected;
   const ReferenceTrajectory corrected =
       make_standing_reference<double>(s.q0, 0.0, 0.0, HlipCommand{}, 0.0, options, kLayout, kLegGeometry);
   const VecX& q = corrected.q.back();
@@ -100,8 +100,8 @@ TEST_CASE("reference_generator: zero command gives the standing reference", "[re
 
   // alpha forced to zero: exactly the standing pose q0 (legs, arms) at every knot, v = 0
   params.options.alpha_override = 0.0;
-  params.options.arms = ArmReference::kStanding;
-  params.options.base_height = BaseHeightConvention::kAnkleCorrected;
+  params.options.conventions.arms = ArmReference::kStanding;
+  params.options.conventions.base_height = BaseHeightConvention::kAnkleCorrected;
   const WholeBodyReference standing =
       make_whole_body_reference(s.clock, s.measured, HlipCommand{}, s.q0, params);
   for (std::size_t k = 0; k < 21; ++k) {
@@ -176,7 +176,7 @@ TEST_CASE("reference_generator: gamepad mode turns the base quaternion", "[refer
   command.vx = 0.2;
   command.wz = 0.4;
   const WholeBodyReference faithful = make_whole_body_reference(s.clock, s.measured, command, s.q0, params);
-  params.options.base_angular_velocity = BaseAngularVelocity::kFromBaseReference;
+  params.options.conventions.base_angular_velocity = BaseAngularVelocity::kFromBaseReference;
   const WholeBodyReference turning = make_whole_body_reference(s.clock, s.measured, command, s.q0, params);
   for (std::size_t k = 0; k < 21; ++k) {
     const double yaw = 0.3 + 0.4 * 0.05 * static_cast<double>(k);
@@ -204,7 +204,7 @@ TEST_CASE("reference_generator: planned turns rotate footholds, feet and base to
   CHECK_THROWS_AS(make_whole_body_reference(s.clock, s.measured, command, s.q0, params),
                   cimpc::ConfigError);
   params.hlip.plan_turns = true;
-  params.options.base_angular_velocity = BaseAngularVelocity::kFromBaseReference;
+  params.options.conventions.base_angular_velocity = BaseAngularVelocity::kFromBaseReference;
   const WholeBodyReference ref = make_whole_body_reference(s.clock, s.measured, command, s.q0, params);
   REQUIRE(ref.ik_failures == 0);
   REQUIRE(ref.ik_clamped == 0);
@@ -275,7 +275,7 @@ TEST_CASE("reference_generator: IK failures follow the chosen handling", "[refer
   CHECK(reuse_previous.hlip.q[7].segment<5>(ach::kRightLegQ) == previous_right);
   CHECK(reuse_previous.last_legs.first == previous_left);
 
-  params.options.ik_failure = IkFailureHandling::kClamp;
+  params.options.conventions.ik_failure = IkFailureHandling::kClamp;
   const WholeBodyReference clamped =
       make_whole_body_reference(s.clock, s.measured, HlipCommand{}, s.q0, params);
   CHECK(clamped.ik_failures == 0);

@@ -40,7 +40,6 @@ class MpcController final : public WalkingController {
     r.hlip.plan_turns = params.plan_turns;
     if (params.plan_turns) {
       r.options.base_mode = hlip::BaseReferenceMode::kTurning;
-      r.options.base_angular_velocity = hlip::BaseAngularVelocity::kFromBaseReference;
     }
     r.options.num_intervals = params.mpc.num_steps;
     r.options.dt = params.mpc.time_step;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/hlip/conventions.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/idto/solver_parameters.hpp"
 #include "cimpc/control/joint_settings.hpp"
@@ -110,6 +111,9 @@ struct WalkerParameters {
   JointValues kp, kd;
   hlip::ReferenceGeneratorParameters reference;
   hlip::GaitParameters gait;
+  /// the switches between the paper's code and its alternatives, all in one place
+  /// (docs/method/hlip.md#as-coded-switches); both controllers take them from here
+  hlip::Conventions conventions = hlip::Conventions::cimpc_default();
   MpcParameters mpc = MpcParameters::paper_defaults();
   /// Footholds, torso and base of the MPC's reference follow the yaw-rate command
   /// (hlip::Hlip3dParameters::plan_turns with BaseReferenceMode::kTurning). Off gives the

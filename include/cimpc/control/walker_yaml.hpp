@@ -195,14 +195,34 @@ inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
   mpc.solver.max_iterations = iterations;
 }
 
+// conventions: {preset: paper_code | cimpc, then any switch by name} (docs/method/hlip.md#as-coded-switches)
+inline void read_conventions(const YamlMap& m, hlip::Conventions& c) {
+  using namespace hlip;
+  if (m.find("preset"))
+    c = m.get_enum<bool>("preset", {{"paper_code", true}, {"cimpc", false}}) ? Conventions::paper_code()
+                                                                              : Conventions::cimpc_default();
+  c.lagged_phase = m.get<bool>("lagged_phase", c.lagged_phase);
+  c.base_height = m.get_enum<BaseHeightConvention>(
+      "base_height", {{"as_coded", BaseHeightConvention::kAsCoded}, {"ankle_corrected", BaseHeightConvention::kAnkleCorrected}},
+      c.base_height);
+  c.ik_failure = m.get_enum<IkFailureHandling>(
+      "ik_failure", {{"reuse_previous", IkFailureHandling::kReusePrevious}, {"clamp", IkFailureHandling::kClamp}},
+      c.ik_failure);
+  c.arms = m.get_enum<ArmReference>("arms", {{"zero", ArmReference::kZero}, {"standing", ArmReference::kStanding}},
+                                    c.arms);
+  c.base_angular_velocity = m.get_enum<BaseAngularVelocity>(
+      "base_angular_velocity",
+      {{"ik_quaternion", BaseAngularVelocity::kFromIkQuaternion}, {"base_reference", BaseAngularVelocity::kFromBaseReference}},
+      c.base_angular_velocity);
+  c.blend_phi = m.get_enum<BlendPhiMode>("blend_phi", {{"as_coded", BlendPhiMode::kAsCoded}, {"paper", BlendPhiMode::kPaper}},
+                                         c.blend_phi);
+}
+
 inline void read_hlip(const YamlMap& m, control::WalkerParameters& p) {
   hlip::Hlip3dParameters& h = p.reference.hlip;
   constexpr double kDeg = std::numbers::pi / 180.0;
   h.hlip.t_ssp = ranged(m, "t_ssp", h.hlip.t_ssp, {0.05, 2.0});
   p.gait.t_ssp = h.hlip.t_ssp;  // one step duration for the clock and the planner
-  // the clock reads the previous tick's time (as coded) or the current one
-  // (docs/method/hlip.md#phase)
-  p.gait.lagged_phase = m.get<bool>("lagged_phase", p.gait.lagged_phase);
   h.hlip.gravity = ranged(m, "gravity", h.hlip.gravity, {0, 100, true});
   h.swing.apex_height = ranged(m, "z_apex", h.swing.apex_height, {0, 0.5});
   h.swing.ground_offset = ranged(m, "z_foot_offset", h.swing.ground_offset, {-0.2, 0.2});
@@ -238,7 +258,7 @@ namespace cimpc::control {
 inline control::WalkerParameters read_walker_parameters(
     const io::YamlNode& root, control::WalkerParameters p = control::WalkerParameters::defaults()) {
   using namespace cimpc::control::internal::walker_yaml;
-  const YamlMap top = root.as_map({"reference_robot", "simulator", "pd", "mpc", "hlip", "walker"});
+  const YamlMap top = root.as_map({"reference_robot", "simulator", "pd", "mpc", "hlip", "conventions", "walker"});
   if (auto n = top.find("reference_robot")) {
     const YamlMap r = n->as_map({"leg_length", "mass"});
     p.reference_robot.leg_length = ranged(r, "leg_length", p.reference_robot.leg_length, {0, 100});
@@ -259,8 +279,16 @@ inline control::WalkerParameters read_walker_parameters(
                         "Qf_q_scaling", "Qf_v_scaling", "solver"}),
              p.mpc);
   }
+  if (auto n = top.find("conventions")) {
+    read_conventions(n->as_map({"preset", "lagged_phase", "base_height", "ik_failure", "arms",
+                                "base_angular_velocity", "blend_phi"}),
+                     p.conventions);
+  }
   if (auto n = top.find("hlip")) {
-    read_hlip(n->as_map({"t_ssp", "lagged_phase", "gravity", "z_apex", "z_foot_offset", "bezier_order",
+    // one home for one fact: the clock's convention moved to conventions.lagged_phase
+    if (n->is_map() && n->raw()["lagged_phase"])
+      YamlMap(*n).fail("lagged_phase", "is conventions.lagged_phase now; move it there");
+    read_hlip(n->as_map({"t_ssp", "gravity", "z_apex", "z_foot_offset", "bezier_order",
                          "hip_bias", "ux_max", "uy_max", "vx_max", "vy_max", "wz_max_deg",
                          "z_com_lower", "z_com_upper", "vx_base_threshold",
                          "vy_base_threshold", "wz_base_threshold_deg", "blend_rho1",

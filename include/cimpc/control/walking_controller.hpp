@@ -39,10 +39,12 @@ class HlipReferencePlanner {
         right_foot_(biped.description.side(Side::kRight).foot_frame_id),
         reference_params_(reference),
         gait_(params.gait),
+        lagged_phase_(params.conventions.lagged_phase),
         q_standing_(biped.q_standing()),
         heading_gain_(params.heading_gain) {
     // the robot's layout and legs; the clamp policy stays the settings'
     reference_params_.layout = biped.layout;
+    reference_params_.options.conventions = params.conventions;  // the one home of the switches
     const double max_reach_fraction = reference.geometry.max_reach_fraction;
     reference_params_.geometry = biped.legs;
     reference_params_.geometry.max_reach_fraction = max_reach_fraction;
@@ -59,7 +61,7 @@ class HlipReferencePlanner {
     center_of_mass(model_, data_, true);
     const hlip::FootPose left{data_.X_WF[left_foot_].p, internal::yaw_of(data_.X_WF[left_foot_].R)};
     const hlip::FootPose right{data_.X_WF[right_foot_].p, internal::yaw_of(data_.X_WF[right_foot_].R)};
-    clock_ = hlip::tick_gait_clock(clock_, t, left, right, gait_);
+    clock_ = hlip::tick_gait_clock(clock_, t, left, right, gait_, lagged_phase_);
     const hlip::MeasuredState measured{q, v, data_.com, data_.v_com};
     hlip::HlipCommand steered = command;
     steered.wz += heading_gain_ * std::remainder(heading - internal::yaw_of(data_.X_WB[1].R), 2 * std::numbers::pi);
@@ -77,6 +79,7 @@ class HlipReferencePlanner {
   int left_foot_, right_foot_;
   hlip::ReferenceGeneratorParameters reference_params_;
   hlip::GaitParameters gait_;
+  bool lagged_phase_;  ///< Conventions::lagged_phase
   Eigen::VectorXd q_standing_;
   double heading_gain_;
   hlip::GaitClock clock_;

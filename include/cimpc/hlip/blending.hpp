@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/hlip/conventions.hpp"
 #include "cimpc/hlip/common.hpp"
 
 /// Blending of the HLIP and standing references (paper Sec. III-C, Eqs. (14)-(17);
@@ -20,12 +21,6 @@
 ///    [0, 2]. Measured base velocities are world-frame, commands stance-yaw frame, as coded.
 namespace cimpc::hlip {
 
-/// How phi is computed.
-enum class BlendPhiMode {
-  kAsCoded,  ///< base yaw-rate term, clip to [0, phi_max] (default: the code's behaviour)
-  kPaper,    ///< z0 term with z0_min, no clip, as the paper writes it
-};
-
 /// Blend settings. Defaults: the paper's values (paper Table II). The
 /// command terms of P are normalized by the HLIP's CommandLimits (vx_max, vy_max, wz_max, and
 /// z0_min in paper mode), passed to blend_phi: one source for both.
@@ -33,7 +28,6 @@ template <typename Scalar>
 struct BlendParametersTpl {
   Scalar rho1 = Scalar(5.0);  ///< [-] steepness (hlip.blend_rho1)
   Scalar rho2 = Scalar(0.5);  ///< [-] transition point (hlip.blend_rho2)
-  BlendPhiMode mode = BlendPhiMode::kAsCoded;
   Scalar vx_base_threshold = Scalar(0.5);               ///< [m/s] hlip.vx_base_threshold
   Scalar vy_base_threshold = Scalar(0.4);               ///< [m/s] hlip.vy_base_threshold
   Scalar wz_base_threshold = Scalar(20.0 * std::numbers::pi / 180.0);  ///< [rad/s] as coded only
@@ -56,10 +50,12 @@ Scalar blend_alpha(const Scalar& phi, const Scalar& rho1, const Scalar& rho2) {
 /// @param base_vx, base_vy measured base linear velocity, world frame (v indices 3, 4)
 /// @param base_wz measured base yaw rate, world frame (v index 2); as-coded mode only
 /// @param limits  the HLIP's command limits, the normalization of the command terms
+/// @param mode    Conventions::blend_phi: the code's phi (default) or the paper's
 template <typename Scalar>
 Scalar blend_phi(const Scalar& vx_d, const Scalar& vy_d, const Scalar& wz_d, const Scalar& z0_d,
                  const Scalar& base_vx, const Scalar& base_vy, const Scalar& base_wz,
-                 const CommandLimitsTpl<Scalar>& limits, const BlendParametersTpl<Scalar>& params) {
+                 const CommandLimitsTpl<Scalar>& limits, const BlendParametersTpl<Scalar>& params,
+                 BlendPhiMode mode = BlendPhiMode::kAsCoded) {
   check_finite(vx_d, "hlip: input 'vx_d'");
   check_finite(vy_d, "hlip: input 'vy_d'");
   check_finite(wz_d, "hlip: input 'wz_d'");
@@ -74,7 +70,7 @@ Scalar blend_phi(const Scalar& vx_d, const Scalar& vy_d, const Scalar& wz_d, con
   Scalar phi = term(vx_d, limits.vx_max) + term(vy_d, limits.vy_max) +
                term(wz_d, limits.wz_max) + term(base_vx, params.vx_base_threshold) +
                term(base_vy, params.vy_base_threshold);
-  if (params.mode == BlendPhiMode::kPaper) return phi + term(z0_d, limits.z0_min);
+  if (mode == BlendPhiMode::kPaper) return phi + term(z0_d, limits.z0_min);
   phi += term(base_wz, params.wz_base_threshold);
   return phi > params.phi_max ? params.phi_max : phi;
 }

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/hlip/conventions.hpp"
 #include "cimpc/hlip/common.hpp"
 
 /// Clock-driven gait (docs/method/hlip.md#gait-clock): a step counter n, the stance foot of each
@@ -27,10 +28,6 @@ constexpr Foot swing_foot_of_step(int step) { return other_foot(stance_foot_of_s
 template <typename Scalar>
 struct GaitParametersTpl {
   Scalar t_ssp = Scalar(0.35);  ///< [s] step duration T_SSP (hlip.t_ssp); T_DSP = 0
-  /// As coded (docs/method/hlip.md#phase): the phase reads the previous tick's time and the
-  /// switch test the previous tick's phase, so the phase lags one controller period. false
-  /// uses the current time: t_ph = t - t0 - n T_SSP.
-  bool lagged_phase = true;
   /// [s] slack of the switch test phase >= T_SSP, against float drift of the tick times.
   Scalar switch_tolerance = Scalar(1e-9);
 };
@@ -65,8 +62,9 @@ using GaitClock = GaitClockTpl<double>;
 /// docs/method/hlip.md#step-counter-and-stance).
 /// On the first tick and whenever the phase has reached T_SSP, n is incremented and the new
 /// stance foot's position and yaw and the new swing foot's position are latched from the
-/// measured feet. With params.lagged_phase (as coded) the switch test reads the previous
-/// tick's phase and the phase is computed from the previous tick's time; otherwise both use t.
+/// measured feet. With lagged_phase (Conventions::lagged_phase, as coded) the switch test reads
+/// the previous tick's phase and the phase is computed from the previous tick's time, so the
+/// phase lags one controller period; otherwise both use t: t_ph = t - t0 - n T_SSP.
 /// At most one switch per tick: tick periods must be shorter than T_SSP.
 /// @param t current time [s], not earlier than the last tick
 /// @param left, right measured foot poses at time t
@@ -75,7 +73,8 @@ template <typename Scalar>
 GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Scalar& t,
                                      const FootPoseTpl<Scalar>& left,
                                      const FootPoseTpl<Scalar>& right,
-                                     const GaitParametersTpl<Scalar>& params) {
+                                     const GaitParametersTpl<Scalar>& params,
+                                     bool lagged_phase = Conventions{}.lagged_phase) {
   check_finite(t, "hlip: input 't'");
   check_all_finite(left.p_W, "hlip: input 'left.p_W'");
   check_all_finite(right.p_W, "hlip: input 'right.p_W'");
@@ -94,9 +93,9 @@ GaitClockTpl<Scalar> tick_gait_clock(const GaitClockTpl<Scalar>& clock, const Sc
   }
 
   // switch test: first tick, or the phase has reached T_SSP
-  const Scalar t_clock = params.lagged_phase ? next.t_stored : t;
+  const Scalar t_clock = lagged_phase ? next.t_stored : t;
   const Scalar phase_test =
-      params.lagged_phase ? next.phase_stored
+      lagged_phase ? next.phase_stored
                           : t - next.t_start - Scalar(next.step) * params.t_ssp;
   const bool do_switch =
       !clock.started() || phase_test >= params.t_ssp - params.switch_tolerance;

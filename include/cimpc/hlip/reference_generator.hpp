@@ -13,6 +13,7 @@
 
 #include "cimpc/core/assert.hpp"
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/hlip/conventions.hpp"
 #include "cimpc/hlip/blending.hpp"
 #include "cimpc/hlip/common.hpp"
 #include "cimpc/hlip/gait.hpp"
@@ -245,40 +246,14 @@ enum class BaseReferenceMode {
   kTurning,
 };
 
-/// Base-height reference convention (docs/method/hlip.md#base-reference).
-enum class BaseHeightConvention {
-  kAsCoded,         ///< z0 - c_T,z: z0 read as height above the floor
-  kAnkleCorrected,  ///< z0 - c_T,z + ankle height: consistent with the leg angles
-};
-
-/// What the generator does when a knot's leg IK fails (docs/method/hlip.md#ik-failures).
-enum class IkFailureHandling {
-  kReusePrevious,  ///< as coded: reuse the previous knot's angles (previous tick's at knot 0)
-  kClamp,          ///< clamp reach and angles (IkFailurePolicy::kClamp), smoother
-};
-
-/// Arm entries of the references.
-enum class ArmReference {
-  kZero,      ///< as coded: arms 0 in q and v
-  kStanding,  ///< arms held at the standing configuration's values
-};
-
-/// Base angular-velocity reference.
-enum class BaseAngularVelocity {
-  kFromIkQuaternion,  ///< as coded: finite difference of the IK quaternion (zero; no turning)
-  kFromBaseReference, ///< finite difference of the base reference quaternion (w_z when turning)
-};
-
-/// Options of the whole-body reference; defaults are the code's (faithful) behaviour.
+/// Options of the whole-body reference; the switches between the paper's code and its
+/// alternatives are `conventions` (default: the paper's code).
 template <typename Scalar>
 struct ReferenceOptionsTpl {
   int num_intervals = 20;     ///< N (the paper's code; the MPC sets mpc.num_steps); N + 1 knots
   Scalar dt = Scalar(0.05);   ///< [s] knot spacing (the MPC sets mpc.time_step)
   BaseReferenceMode base_mode = BaseReferenceMode::kScripted;
-  BaseHeightConvention base_height = BaseHeightConvention::kAsCoded;
-  IkFailureHandling ik_failure = IkFailureHandling::kReusePrevious;
-  ArmReference arms = ArmReference::kZero;
-  BaseAngularVelocity base_angular_velocity = BaseAngularVelocity::kFromIkQuaternion;
+  Conventions conventions;
   /// if set, alpha is this value instead of alpha(phi) (1 gives the HLIP reference, 0 standing)
   std::optional<Scalar> alpha_override;
 };
@@ -318,7 +293,7 @@ BaseReferenceKnotTpl<Scalar> base_reference_knot(const Scalar& t_i, const Scalar
   using std::sin;
   BaseReferenceKnotTpl<Scalar> out;
   Scalar z = command.z0 - geometry.static_com_T.z();
-  if (options.base_height == BaseHeightConvention::kAnkleCorrected) z += geometry.ankle_height;
+  if (options.conventions.base_height == BaseHeightConvention::kAnkleCorrected) z += geometry.ankle_height;
   const Vector2<Scalar> v_cmd(command.vx, command.vy);
   Vector2<Scalar> v_xy = v_cmd;
   Vector2<Scalar> displacement = v_cmd * t_i;
@@ -402,10 +377,10 @@ ReferenceTrajectoryTpl<Scalar> make_standing_reference(
                                           options, geometry, phase);
     q.template segment<4>(BodyLayout::kQuaternionQ) = base.quat;
     q.template segment<3>(BodyLayout::kBasePositionQ) = base.p_W;
-    if (options.arms == ArmReference::kZero) zero_arms(q, layout);
+    if (options.conventions.arms == ArmReference::kZero) zero_arms(q, layout);
     v.template segment<3>(BodyLayout::kBaseLinearV) = base.v_W;
   }
-  if (options.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
+  if (options.conventions.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
     const auto v_base = finite_difference_velocities(out.q, options.dt);
     for (int i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
@@ -447,7 +422,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
                       std::to_string(layout.leg_size()) + " (give a LegIkSolver)");
   CIMPC_CHECK_SIZE(plan.knots.size(), options.num_intervals + 1, "plan.knots");
   const HlipCommandTpl<Scalar>& command = plan.command.command;
-  const IkFailurePolicy policy = options.ik_failure == IkFailureHandling::kClamp
+  const IkFailurePolicy policy = options.conventions.ik_failure == IkFailureHandling::kClamp
                                      ? IkFailurePolicy::kClamp
                                      : IkFailurePolicy::kReportFailure;
 
@@ -467,7 +442,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     out.targets.push_back(targets);
     q[k].template segment<4>(BodyLayout::kQuaternionQ) = targets.quat_torso;
     q[k].template segment<3>(BodyLayout::kBasePositionQ) = targets.p_torso_W;
-    if (options.arms == ArmReference::kZero) zero_arms(q[k], layout);
+    if (options.conventions.arms == ArmReference::kZero) zero_arms(q[k], layout);
     // leg IK with the failure policy: the closed form, or the solver given
     for (Foot side : {Foot::kLeft, Foot::kRight}) {
       VectorX<Scalar>& last = side == Foot::kLeft ? last_left : last_right;
@@ -499,7 +474,7 @@ HlipReferenceTpl<Scalar> make_hlip_reference(
     q[k].template segment<3>(BodyLayout::kBasePositionQ) = base.p_W;
     out.trajectory.v[k].template segment<3>(BodyLayout::kBaseLinearV) = base.v_W;
   }
-  if (options.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
+  if (options.conventions.base_angular_velocity == BaseAngularVelocity::kFromBaseReference) {
     const auto v_base = finite_difference_velocities(q, options.dt);
     for (std::size_t k = 0; k < n; ++k) {
       out.trajectory.v[k].template segment<3>(BodyLayout::kBaseAngularV) =
@@ -645,7 +620,7 @@ WholeBodyReferenceTpl<Scalar> make_whole_body_reference(
   out.phi = blend_phi(cmd.vx, cmd.vy, cmd.wz, cmd.z0, measured.v(BodyLayout::kBaseLinearV),
                       measured.v(BodyLayout::kBaseLinearV + 1),
                       measured.v(BodyLayout::kBaseAngularV + 2), params.hlip.command_limits,
-                      params.blend);
+                      params.blend, options.conventions.blend_phi);
   out.alpha = options.alpha_override ? *options.alpha_override
                                      : blend_alpha(out.phi, params.blend.rho1, params.blend.rho2);
   out.reference = blend_references(out.alpha, out.hlip, out.standing, params.layout);
