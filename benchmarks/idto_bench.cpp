@@ -90,11 +90,12 @@ idto::SolverParameters paper_contact(int iterations, idto::DerivativeMethod deri
   return params;
 }
 
-[[gnu::noinline]] void measured_solve(idto::TrajectoryOptimizer& opt,
+[[gnu::noinline]] void measured_solve(const idto::TrajectoryOptimizer& opt,
+                                     idto::TrajectoryOptimizerState& opt_state,
                                      const std::vector<Eigen::VectorXd>& guess,
                                      idto::Solution& solution, idto::SolverStats& stats) {
-  opt.set_initial_guess(guess);
-  opt.solve(solution, stats);
+  opt.set_initial_guess(opt_state, guess);
+  opt.solve(opt_state, solution, stats);
 }
 
 idto::ProblemDefinition mpc_problem(const control::MpcParameters& mpc) {
@@ -128,18 +129,20 @@ void run(benchmark::State& state, const idto::ProblemDefinition& problem,
   warm_params.max_iterations = 10;
   warm_params.derivatives = idto::DerivativeMethod::kAnalytic;
   warm_params.contact_derivatives = idto::ContactDerivativeMethod::kAnalytic;
-  idto::TrajectoryOptimizer warm(model, Environment::flat_ground(), problem, warm_params);
+  const idto::TrajectoryOptimizer warm(model, Environment::flat_ground(), problem, warm_params);
   idto::Solution solution;
   idto::SolverStats stats;
-  warm.solve(solution, stats);
+  idto::TrajectoryOptimizerState warm_state = warm.make_state();
+  warm.solve(warm_state, solution, stats);
   const std::vector<Eigen::VectorXd> guess = solution.q;
 
-  idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), problem, params);
-  opt.set_initial_guess(guess);
-  opt.solve(solution, stats);  // sizes Solution and SolverStats
+  const idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), problem, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
+  opt.set_initial_guess(opt_state, guess);
+  opt.solve(opt_state, solution, stats);  // sizes Solution and SolverStats
   double derivatives_ms = 0, assembly_ms = 0, factorization_ms = 0, count = 0;
   for (auto _ : state) {
-    measured_solve(opt, guess, solution, stats);
+    measured_solve(opt, opt_state, guess, solution, stats);
     benchmark::DoNotOptimize(solution.q.back().data());
     for (const auto& it : stats.iterations) {
       derivatives_ms += it.time_derivatives_ms;

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "idto/problems.hpp"
@@ -131,9 +134,10 @@ TEST_CASE("contact forces are reported per sphere and knot", "[idto][contact]") 
   idto::SolverParameters params = stiff_contact();
   params.max_iterations = 0;
   idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   REQUIRE(solution.contact_forces.size() == 5);
   REQUIRE(solution.contact_forces[0].size() == 4);
   // at rest the normal force is f_c(phi = -0.02) = sigma k ln(1 + e^2), straight up
@@ -161,10 +165,11 @@ TEST_CASE("Achilles stands on flat ground with small base wrench (N = 25, dt = 0
   params.contact.stiction_velocity = 0.5;
   params.max_iterations = 15;
   idto::TrajectoryOptimizer opt(model, Environment::flat_ground(), p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   REQUIRE(opt.has_constraints());
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   const double weight = model.total_mass() * 9.81;
   INFO("initial violation " << stats.iterations.front().constraint_violation << " final "
                             << stats.max_constraint_violation << " cost "
@@ -191,8 +196,8 @@ TEST_CASE("Achilles stands on flat ground with small base wrench (N = 25, dt = 0
   // MPC re-solve from the shifted warm start: no heap allocation with contact either
   Eigen::internal::set_is_malloc_allowed(false);
   opt.set_initial_state(solution.q[1], solution.v[1]);
-  opt.shift_warm_start();
-  opt.solve(solution, stats);
+  opt.shift_warm_start(opt_state);
+  opt.solve(opt_state, solution, stats);
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(stats.max_constraint_violation < 1e-3 * weight);
   const double n = stats.num_iterations;
@@ -265,10 +270,12 @@ TEST_CASE("Achilles standing: exact and finite-difference contact partials give 
   fd.contact_derivatives = idto::ContactDerivativeMethod::kCentralDifferences;
   const Environment ground = Environment::flat_ground();
   idto::TrajectoryOptimizer exact(model, ground, p, params), numeric(model, ground, p, fd);
+  idto::TrajectoryOptimizerState exact_state = exact.make_state();
+  idto::TrajectoryOptimizerState numeric_state = numeric.make_state();
   idto::Solution sol_e, sol_n;
   idto::SolverStats st_e, st_n;
-  exact.solve(sol_e, st_e);
-  numeric.solve(sol_n, st_n);
+  exact.solve(exact_state, sol_e, st_e);
+  numeric.solve(numeric_state, sol_n, st_n);
   double dq = 0, dtau_base = 0;
   for (int t = 0; t <= p.num_steps; ++t) dq = std::max(dq, max_abs(sol_e.q[t] - sol_n.q[t]));
   for (int t = 0; t < p.num_steps; ++t)
@@ -282,4 +289,109 @@ TEST_CASE("Achilles standing: exact and finite-difference contact partials give 
                                                                     << st_n.final_cost
                                                                     << ", max |tau_base| "
                                                                     << dtau_base);
+}
+
+namespace {
+
+using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+
+idto::ProblemDefinitionTpl<AD> cast_problem(const idto::ProblemDefinition& p) {
+  idto::ProblemDefinitionTpl<AD> out;
+  out.num_steps = p.num_steps;
+  out.time_step = AD(p.time_step);
+  out.q_init = p.q_init.cast<AD>();
+  out.v_init = p.v_init.cast<AD>();
+  for (const auto& q : p.q_nom) out.q_nom.push_back(q.cast<AD>());
+  for (const auto& v : p.v_nom) out.v_nom.push_back(v.cast<AD>());
+  out.Qq = p.Qq.cast<AD>();
+  out.Qv = p.Qv.cast<AD>();
+  out.R = p.R.cast<AD>();
+  out.Qf_q = p.Qf_q.cast<AD>();
+  out.Qf_v = p.Qf_v.cast<AD>();
+  out.unactuated_dofs = p.unactuated_dofs;
+  return out;
+}
+
+// The optimizer instantiated with AutoDiffScalar differentiates the residuals r(q ⊕ d) in the
+// tangent directions d of knots 1..N: J = dr/dd exactly, so the analytic gradient must be
+// J^T r and the Gauss-Newton Hessian J^T J (docs/method/idto.md#least-squares-view).
+void check_against_autodiff(const Model& model, const Environment& environment,
+                            const idto::ProblemDefinition& p,
+                            const idto::SolverParameters& params, const Trajectory& q) {
+  const int N = p.num_steps, nv = model.nv, n = N * nv;
+  const idto::TrajectoryOptimizer opt(model, environment, p, params);
+  REQUIRE(opt.has_contact());
+  Eigen::VectorXd g, r;
+  idto::PentaDiagonalMatrix H(N + 1, nv);
+  opt.calc_gradient_and_hessian(q, g, H);
+  opt.calc_residuals(q, r);
+
+  const ModelTpl<AD> model_ad = model.cast<AD>();
+  idto::SolverParametersTpl<AD> params_ad;
+  params_ad.contact = params.contact.cast<AD>();
+  const idto::TrajectoryOptimizerTpl<AD> opt_ad(model_ad, environment.cast<AD>(), cast_problem(p),
+                                                params_ad);
+  std::vector<VectorX<AD>> q_ad(N + 1);
+  q_ad[0] = q[0].cast<AD>();
+  for (int t = 1; t <= N; ++t) {
+    VectorX<AD> d(nv);
+    for (int i = 0; i < nv; ++i) d[i] = AD(0.0, n, (t - 1) * nv + i);
+    q_ad[t] = integrate(model_ad, VectorX<AD>(q[t].cast<AD>()), d);
+  }
+  VectorX<AD> r_ad;
+  opt_ad.calc_residuals(q_ad, r_ad);
+  REQUIRE(r_ad.size() == r.size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), n);
+  Eigen::VectorXd r_value(r.size());
+  for (Eigen::Index k = 0; k < r.size(); ++k) {
+    r_value[k] = r_ad[k].value();
+    if (r_ad[k].derivatives().size() == n) J.row(k) = r_ad[k].derivatives().transpose();
+  }
+  CHECK(max_abs(r_value - r) <= 1e-12 * std::max(1.0, max_abs(r)));
+  const Eigen::VectorXd g_ad = J.transpose() * r;
+  const Eigen::MatrixXd H_ad = J.transpose() * J;
+  const Eigen::MatrixXd H_dense = H.to_dense().bottomRightCorner(n, n);
+  INFO("|g| = " << max_abs(g) << ", |H| = " << max_abs(H_dense));
+  CHECK(max_abs(g.tail(n) - g_ad) / std::max(1.0, max_abs(g_ad)) < 1e-10);
+  CHECK(max_abs(H_dense - H_ad) / std::max(1.0, max_abs(H_ad)) < 1e-10);
+}
+
+}  // namespace
+
+TEST_CASE("gradient and Gauss-Newton Hessian with contact equal AutoDiffScalar's",
+          "[idto][contact][derivatives][autodiff]") {
+  idto::SolverParameters params = stiff_contact();
+  SECTION("tilted box, some corners in contact") {
+    const Model model = box_with_spheres();
+    std::mt19937 rng(29);
+    const int N = 3;
+    test::RandomProblem rp = test::random_problem(model, N, 0.05, rng, 0.05);
+    Eigen::VectorXd q_rest = neutral(model);
+    q_rest.segment<3>(4) << 0.0, 0.0, 0.115;
+    Eigen::VectorXd tilt = Eigen::VectorXd::Zero(6);
+    tilt.head<3>() << 0.05, -0.08, 0.3;
+    rp.problem.q_init = integrate(model, q_rest, tilt);
+    rp.q[0] = rp.problem.q_init;
+    for (int t = 1; t <= N; ++t) {
+      Eigen::VectorXd dq(6);
+      dq << 0.02 * t, -0.01 * t, 0.01, 0.01 * t, -0.02 * t, -0.004 * t;
+      rp.q[t] = integrate(model, rp.problem.q_init, dq);
+    }
+    check_against_autodiff(model, Environment::flat_ground(), rp.problem, params, rp.q);
+  }
+  SECTION("Achilles standing, feet in contact") {
+    const Model model = io::load_urdf(test::achilles_urdf_path());
+    const int N = 3;
+    const idto::ProblemDefinition p = achilles_standing(model, N, 0.05);
+    params.contact.smoothing = 0.008;
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    Trajectory q(N + 1, p.q_init);
+    for (int t = 1; t <= N; ++t) {
+      Eigen::VectorXd dq(model.nv);
+      for (int i = 0; i < model.nv; ++i) dq[i] = 0.02 * unit(rng);
+      q[t] = integrate(model, p.q_init, dq);
+    }
+    check_against_autodiff(model, Environment::flat_ground(), p, params, q);
+  }
 }

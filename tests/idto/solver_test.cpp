@@ -54,9 +54,10 @@ TEST_CASE("pendulum swing-up reaches the upright goal (IDTO example settings)", 
   params.max_iterations = 50;
   params.equality_constraints = false;
   idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  const idto::ExitStatus status = opt.solve(solution, stats);
+  const idto::ExitStatus status = opt.solve(opt_state, solution, stats);
   CHECK(status == idto::ExitStatus::kMaxIterations);
   REQUIRE(stats.num_iterations == 50);
   // within 0.1 rad of upright (the terminal weight trades ~0.05 rad against torque)
@@ -92,9 +93,10 @@ TEST_CASE("trust-region ratio and radius updates follow the trust-region rules",
   params.max_iterations = 30;
   params.trust_region_initial = 1e-3;  // small: the first steps hit the boundary
   idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(20), params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
     const auto& it = stats.iterations[k];
     const double next_radius = stats.iterations[k + 1].trust_region_radius;
@@ -143,9 +145,10 @@ TEST_CASE("the trust-region iterates never increase the cost", "[idto][solve]") 
       idto::ProblemDefinition problem = test::pendulum_swing_up(20);
       problem.time_step = dt;
       idto::TrajectoryOptimizer opt(model, problem, params);
+      idto::TrajectoryOptimizerState opt_state = opt.make_state();
       idto::Solution solution;
       idto::SolverStats stats;
-      opt.solve(solution, stats);
+      opt.solve(opt_state, solution, stats);
       INFO("dt " << dt << " radius " << radius);
       for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
         const auto& it = stats.iterations[k];
@@ -165,9 +168,10 @@ TEST_CASE("a linear system with quadratic cost has trust ratio 1", "[idto][solve
   idto::SolverParameters params;
   params.max_iterations = 3;
   idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(10), params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   REQUIRE(!stats.iterations.empty());
   CHECK(stats.iterations[0].trust_ratio == Approx(1.0).epsilon(1e-6));
 }
@@ -180,9 +184,10 @@ TEST_CASE("free-floating box converges through the quaternion path", "[idto][sol
   params.max_iterations = 40;
   params.equality_constraints = false;  // thrusters allowed, penalized by R
   idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   const Eigen::VectorXd err = difference(model, p.q_nom.back(), solution.q.back());
   CHECK(err.norm() < 0.05);
   CHECK(stats.final_cost < 2e-2 * stats.initial_cost);
@@ -201,10 +206,11 @@ TEST_CASE("equality constraints drive the base wrench of a free box to zero", "[
   idto::SolverParameters params;
   params.max_iterations = 15;
   idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   REQUIRE(opt.has_constraints());
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   CHECK(stats.max_constraint_violation < 1e-6);
   for (const auto& tau : solution.tau) CHECK(tau.cwiseAbs().maxCoeff() < 1e-6);
   CHECK(stats.iterations.front().constraint_violation > 1.0);
@@ -231,31 +237,32 @@ TEST_CASE("warm start, MPC shift and no allocation after the first solve", "[idt
   idto::SolverParameters params;
   params.max_iterations = 30;
   idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   const double cold_cost = stats.final_cost;
 
   // warm start from the solution: the cost starts where it ended
-  opt.set_initial_guess(solution.q);
-  opt.solve(solution, stats);
+  opt.set_initial_guess(opt_state, solution.q);
+  opt.solve(opt_state, solution, stats);
   CHECK(stats.initial_cost == Approx(cold_cost));
 
   // shift by one knot: knot t of the new guess is knot t+1 of the old one
-  const Trajectory before = opt.current_trajectory();
+  const Trajectory before = opt_state.warm_start().q;
   opt.set_initial_state(before[1], solution.v[1]);
-  opt.shift_warm_start();
-  const Trajectory& after = opt.current_trajectory();
+  opt.shift_warm_start(opt_state);
+  const Trajectory& after = opt_state.warm_start().q;
   for (int t = 0; t < p.num_steps; ++t) CHECK(after[t][0] == before[t + 1][0]);
   CHECK(after[p.num_steps][0] == before[p.num_steps][0]);
 
   // MPC solves: no heap allocation once Solution and SolverStats are sized
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < 3; ++k) {
-    opt.set_initial_state(opt.current_trajectory()[1], solution.v[1]);
-    opt.shift_warm_start();
-    opt.solve(solution, stats);
+    opt.set_initial_state(opt_state.warm_start().q[1], solution.v[1]);
+    opt.shift_warm_start(opt_state);
+    opt.solve(opt_state, solution, stats);
   }
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(std::isfinite(stats.final_cost));
@@ -267,12 +274,13 @@ TEST_CASE("free box MPC solves with constraints do not allocate", "[idto][no_mal
   idto::SolverParameters params;
   params.max_iterations = 3;
   idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   Eigen::internal::set_is_malloc_allowed(false);
-  opt.shift_warm_start();
-  opt.solve(solution, stats);
+  opt.shift_warm_start(opt_state);
+  opt.solve(opt_state, solution, stats);
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(stats.num_iterations == 3);
 }
@@ -283,9 +291,10 @@ TEST_CASE("Armijo line search decreases the cost at every iteration", "[idto][so
   params.method = idto::SolverMethod::kLinesearch;
   params.max_iterations = 30;
   idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(), params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   REQUIRE(stats.num_iterations >= 2);
   for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
     CHECK(stats.iterations[k].accepted);
@@ -301,9 +310,10 @@ TEST_CASE("convergence checks stop the solve with status kConverged", "[idto][so
   params.check_convergence = true;
   params.cost_reduction_rel_tol = 1e-5;  // as the original IDTO code's pendulum tests
   idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(), params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  CHECK(opt.solve(solution, stats) == idto::ExitStatus::kConverged);
+  CHECK(opt.solve(opt_state, solution, stats) == idto::ExitStatus::kConverged);
   CHECK(stats.num_iterations < 200);
   CHECK(std::string(idto::to_string(stats.status)) == "converged");
 }
@@ -317,10 +327,12 @@ TEST_CASE("scaling changes neither the cost landscape nor the Gauss-Newton point
   scaled.trust_region_initial = unscaled.trust_region_initial = 1e4;
   unscaled.scaling = false;
   idto::TrajectoryOptimizer a(model, p, scaled), b(model, p, unscaled);
+  idto::TrajectoryOptimizerState a_state = a.make_state();
+  idto::TrajectoryOptimizerState b_state = b.make_state();
   idto::Solution sa, sb;
   idto::SolverStats ta, tb;
-  a.solve(sa, ta);
-  b.solve(sb, tb);
+  a.solve(a_state, sa, ta);
+  b.solve(b_state, sb, tb);
   REQUIRE(ta.iterations.size() == 1);
   CHECK(ta.iterations[0].step_norm == Approx(tb.iterations[0].step_norm).epsilon(1e-8));
   CHECK(ta.iterations[0].trust_ratio == Approx(tb.iterations[0].trust_ratio).epsilon(1e-8));
@@ -334,9 +346,10 @@ TEST_CASE("the plan is interpolated between knots without allocation", "[idto][m
   idto::SolverParameters params;
   params.max_iterations = 5;
   idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
   idto::Solution solution;
   idto::SolverStats stats;
-  opt.solve(solution, stats);
+  opt.solve(opt_state, solution, stats);
   Eigen::VectorXd q(7), v(6), tau(6);
   Eigen::internal::set_is_malloc_allowed(false);
   idto::interpolate_solution(model, solution, 0.05, 3 * 0.05, q, v, tau);
@@ -356,4 +369,77 @@ TEST_CASE("the plan is interpolated between knots without allocation", "[idto][m
   CHECK((tau - solution.tau.back()).norm() == 0.0);
   CHECK_THROWS_AS(idto::interpolate_solution(model, solution, 0.05, 0.0, v, v, tau),
                   DimensionError);
+}
+
+TEST_CASE("the warm start is a value: copied, restored and replayed bit for bit", "[idto][mpc]") {
+  const Model model = build_free_box<double>();
+  const idto::ProblemDefinition p = box_problem(model, 8, 0.05);
+  idto::SolverParameters params;
+  params.max_iterations = 2;
+  params.scaling_method = idto::ScalingMethod::kAdaptiveSqrt;  // D carries over too
+  const idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState state = opt.make_state();
+  CHECK(state.warm_start().trust_region_radius == params.trust_region_initial);
+  CHECK(state.warm_start().scaling == Eigen::VectorXd::Ones(9 * 6));
+  idto::Solution first, second, replay;
+  idto::SolverStats stats, replay_stats;
+  opt.solve(state, first, stats);
+  const idto::WarmStart saved = state.warm_start();  // a copy
+  CHECK(saved.q == first.q);
+  CHECK(saved.scaling.minCoeff() < 1.0);  // the adaptive scaling moved
+
+  // diagnostics are const and work on their own workspace: the solve state is untouched
+  Eigen::VectorXd g;
+  idto::PentaDiagonalMatrix H(9, 6);
+  opt.calc_gradient_and_hessian(first.q, g, H);
+  CHECK(std::isfinite(opt.calc_cost(saved.q)));
+  CHECK(state.warm_start().q == saved.q);
+  CHECK(state.warm_start().trust_region_radius == saved.trust_region_radius);
+
+  opt.solve(state, second, stats);
+  // a fresh state given the saved warm start repeats the second solve exactly
+  idto::TrajectoryOptimizerState restored = opt.make_state();
+  opt.set_warm_start(restored, saved);
+  opt.solve(restored, replay, replay_stats);
+  CHECK(replay.q == second.q);
+  CHECK(replay.tau == second.tau);
+  REQUIRE(replay_stats.iterations.size() == stats.iterations.size());
+  CHECK(replay_stats.iterations[0].trust_region_radius == saved.trust_region_radius);
+  CHECK(replay_stats.final_cost == stats.final_cost);
+  // and a cold start does not: the radius and D were part of what carried over
+  idto::TrajectoryOptimizerState cold = opt.make_state();
+  opt.set_initial_guess(cold, saved.q);
+  opt.solve(cold, replay, replay_stats);
+  CHECK(replay.q != second.q);
+}
+
+TEST_CASE("a state or warm start that does not fit is refused by name", "[idto][mpc][errors]") {
+  const Model model = build_free_box<double>();
+  const idto::TrajectoryOptimizer opt(model, box_problem(model, 8, 0.05));
+  const idto::TrajectoryOptimizer longer(model, box_problem(model, 10, 0.05));
+  idto::TrajectoryOptimizerState state = longer.make_state();
+  idto::Solution solution;
+  idto::SolverStats stats;
+  CHECK_THROWS_AS(opt.solve(state, solution, stats), LogicError);
+  CHECK_THROWS_WITH(opt.solve(state, solution, stats),
+                    Catch::Contains("made by an optimizer of other sizes (N = 10"));
+  state = opt.make_state();
+  idto::WarmStart bad = state.warm_start();
+  bad.q.pop_back();
+  CHECK_THROWS_AS(opt.set_warm_start(state, bad), DimensionError);
+  bad = state.warm_start();
+  bad.trust_region_radius = 0.0;
+  CHECK_THROWS_WITH(opt.set_warm_start(state, bad),
+                    Catch::Contains("warm_start.trust_region_radius = 0, must be > 0"));
+  bad = state.warm_start();
+  bad.scaling[7] = std::nan("");
+  CHECK_THROWS_WITH(opt.set_warm_start(state, bad), Catch::Contains("warm_start.scaling[7] = nan"));
+  bad = state.warm_start();
+  bad.scaling.resize(3);
+  CHECK_THROWS_AS(opt.set_warm_start(state, bad), DimensionError);
+  bad = state.warm_start();
+  bad.q[4][0] = 2.0;  // not a unit quaternion
+  CHECK_THROWS_AS(opt.set_warm_start(state, bad), Error);
+  // nothing was half-applied
+  CHECK(state.warm_start().q == opt.make_state().warm_start().q);
 }

@@ -119,6 +119,7 @@ class MpcController final : public WalkingController {
       problem.Qf_q = weights_.Qf_q;
       problem.Qf_v = weights_.Qf_v;
       optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, mpc_.solver);
+      state_ = std::make_unique<idto::TrajectoryOptimizerState>(optimizer_->make_state());
     } else {
       optimizer_->set_initial_state(q, v);
       optimizer_->set_nominal(q_nom, v_nom);
@@ -134,8 +135,8 @@ class MpcController final : public WalkingController {
       }
     }
     guess[0] = q;
-    optimizer_->set_initial_guess(guess);
-    optimizer_->solve(candidate_, stats_);
+    optimizer_->set_initial_guess(*state_, guess);
+    optimizer_->solve(*state_, candidate_, stats_);
   }
 
   HlipReferencePlanner planner_;
@@ -143,6 +144,7 @@ class MpcController final : public WalkingController {
   MpcParameters mpc_;
   MpcParameters::Weights weights_;  ///< mpc_'s weights for this robot
   std::unique_ptr<idto::TrajectoryOptimizer> optimizer_;  ///< built at the first solve
+  std::unique_ptr<idto::TrajectoryOptimizerState> state_;  ///< its warm start and workspace
   idto::Solution solution_;   ///< the last good plan, solved at t_solve_
   idto::Solution candidate_;  ///< the solve in progress
   bool has_plan_ = false;

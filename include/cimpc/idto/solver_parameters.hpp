@@ -6,6 +6,7 @@
 
 #include "cimpc/contact/compliant_contact.hpp"
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/types.hpp"
 
 namespace cimpc::idto {
@@ -86,7 +87,7 @@ struct SolverParametersTpl {
       throw ConfigError("SolverParameters: " + what);
     };
     const auto positive = [&](const Scalar& x, const char* name) {
-      const double value = static_cast<double>(x);
+      const double value = value_of(x);
       if (!std::isfinite(value) || value <= 0.0) {
         std::ostringstream s;
         s << "'" << name << "' = " << value << ", must be > 0 and finite";
@@ -94,7 +95,7 @@ struct SolverParametersTpl {
       }
     };
     const auto non_negative = [&](const Scalar& x, const char* name) {
-      const double value = static_cast<double>(x);
+      const double value = value_of(x);
       if (!std::isfinite(value) || value < 0.0) {
         std::ostringstream s;
         s << "'" << name << "' = " << value << ", must be >= 0 and finite";

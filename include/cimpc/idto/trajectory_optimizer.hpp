@@ -16,6 +16,7 @@
 #include "cimpc/contact/environment.hpp"
 #include "cimpc/contact/generalized_force.hpp"
 #include "cimpc/contact/signed_distance.hpp"
+#include "cimpc/core/finite.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/idto/constrained_step.hpp"
 #include "cimpc/idto/penta_diagonal_matrix.hpp"
@@ -81,6 +82,116 @@ struct SolutionTpl {
   Scalar cost = Scalar(0);
 };
 
+/// What one solve hands the next (IDTO's WarmStart): the iterate, the trust-region radius and
+/// the adaptive scale factors. A value: copy it, store it, inspect it, give it back with
+/// TrajectoryOptimizerTpl::set_warm_start.
+template <typename Scalar>
+struct WarmStartTpl {
+  std::vector<VectorX<Scalar>> q;  ///< N + 1 configurations; solve() replaces knot 0 by q_init
+  Scalar trust_region_radius = Scalar(0);  ///< Delta of the next iteration (scaled units)
+  VectorX<Scalar> scaling;  ///< D, (N + 1) nv diagonal scale factors (docs/method/idto.md#scaling)
+
+  /// MPC shift by one knot: q_t <- q_{t+1}, the last knot repeated. Keeps Delta and D.
+  void shift() {
+    const int N = static_cast<int>(q.size()) - 1;
+    for (int t = 0; t < N; ++t) q[t].swap(q[t + 1]);
+    if (N >= 1) q[N] = q[N - 1];
+  }
+};
+
+template <typename Scalar>
+class TrajectoryOptimizerTpl;
+
+namespace internal {
+
+/// v, a, tau and tracking errors at one trajectory, with the rotation Jacobians they need.
+template <typename Scalar>
+struct TrajectoryValuesTpl {
+  std::vector<VectorX<Scalar>> v;       // N + 1
+  std::vector<VectorX<Scalar>> a;       // N
+  std::vector<VectorX<Scalar>> tau;     // N
+  std::vector<VectorX<Scalar>> e_q;     // N + 1: difference(q_nom[t], q[t])
+  std::vector<Matrix3<Scalar>> rot_q;   // (N+1) x nfree: J_l^{-1}(e_q rotation)
+  std::vector<Matrix3<Scalar>> rot_v0;  // (N+1) x nfree: J_l^{-1}(phi_t), d v_t / d q_t
+  std::vector<Matrix3<Scalar>> rot_vm;  // (N+1) x nfree: J_r^{-1}(phi_t), -d v_t / d q_{t-1}
+  std::vector<Vector3<Scalar>> contact_force;  // (N+1) x nspheres, knot-major
+  VectorX<Scalar> h;                    // N nu
+  Scalar cost = Scalar(0);
+  Scalar merit = Scalar(0);
+};
+
+/// Everything an evaluation or a solve writes besides the warm start: the values at the
+/// iterate and at the trial point, the partials, the assembled and scaled quantities, the
+/// factorizations and the scratch of the kernels. Sized once by the optimizer.
+template <typename Scalar>
+struct OptimizerWorkspaceTpl {
+  using Trajectory = std::vector<VectorX<Scalar>>;
+  OptimizerWorkspaceTpl(const ModelTpl<Scalar>& model, int num_shapes, int num_steps)
+      : data(model),
+        contact_data(model),
+        contact(model, num_shapes),
+        H(std::max(num_steps + 1, 1), std::max(model.nv, 1)),
+        H_scaled(std::max(num_steps + 1, 1), std::max(model.nv, 1)),
+        hessian_solver(std::max(num_steps + 1, 1), std::max(model.nv, 1)) {}
+
+  DataTpl<Scalar> data;
+  DataTpl<Scalar> contact_data;  // placements of a perturbed q (contact FD) and of knot 0
+  ContactGeneralizedForceWorkspaceTpl<Scalar> contact;
+  std::vector<SignedDistanceTpl<Scalar>> pairs;
+  VectorX<Scalar> tau_c_p, tau_c_m, q_c_pert;
+  std::vector<char> active_dofs;  // DoFs supporting a sphere in contact (derivative pass)
+
+  Trajectory q_trial;
+  TrajectoryValuesTpl<Scalar> values;        // at the iterate
+  TrajectoryValuesTpl<Scalar> trial_values;  // at the trial point
+
+  std::vector<MatrixX<Scalar>> T_plus, T_zero, T_minus;
+  MatrixX<Scalar> Dq, Dv, P;
+  MatrixX<Scalar> U;     // sqrt(W) [T- T0 T+] of one knot, nv x 3 nv (assembly)
+  MatrixX<Scalar> gram;  // U^T U, lower triangle, 3 nv x 3 nv (assembly)
+  VectorX<Scalar> sqrt_w;
+  VectorX<Scalar> g;
+  PentaDiagonalMatrixTpl<Scalar> H;
+  PentaDiagonalMatrixTpl<Scalar> H_scaled;
+  VectorX<Scalar> g_scaled;
+  VectorX<Scalar> g_merit;  // scaled merit gradient g~ + J~^T lambda
+  VectorX<Scalar> lambda;
+  std::optional<BandedConstraintJacobianTpl<Scalar>> J;  // only with constraints
+  PentaDiagonalSolverTpl<Scalar> hessian_solver;
+  std::optional<ConstrainedStepTpl<Scalar>> constrained_step;  // only with constraints
+  bool derivatives_valid = false;
+  bool factorization_valid = false;
+
+  // dogleg scratch (scaled space)
+  VectorX<Scalar> p_gn, p_cauchy, p, Hp, dq;
+  // per-knot scratch
+  VectorX<Scalar> v_a, v_b, a_tmp, tau_p, tau_m, w_tmp, dv_tmp;
+  VectorX<Scalar> q_a, q_b, q_c, q_pert;
+};
+
+}  // namespace internal
+
+/// The mutable half of a solve (Drake's TrajectoryOptimizerState): the warm start, which
+/// carries over from one solve to the next, and the workspace, which does not. Made by
+/// TrajectoryOptimizerTpl::make_state for one optimizer; solve() refuses a state of another
+/// size. Copyable and movable; one state per thread.
+template <typename Scalar>
+class TrajectoryOptimizerStateTpl {
+ public:
+  using WarmStart = WarmStartTpl<Scalar>;
+  /// The iterate, Delta and D; read it, copy it, or replace it with set_warm_start.
+  const WarmStart& warm_start() const { return warm_start_; }
+
+ private:
+  friend class TrajectoryOptimizerTpl<Scalar>;
+  TrajectoryOptimizerStateTpl(const ModelTpl<Scalar>& model, int num_shapes, int num_steps)
+      : workspace_(model, num_shapes, num_steps) {}
+  WarmStart warm_start_;
+  internal::OptimizerWorkspaceTpl<Scalar> workspace_;
+  // the sizes of the optimizer that made it
+  int num_steps_ = 0, nq_ = 0, nv_ = 0, num_constraints_ = 0, num_spheres_ = 0;
+};
+
 /// Inverse Dynamics Trajectory Optimization (docs/method/idto.md): the positions q_1..q_N are
 /// the only unknowns; velocities, accelerations and generalized forces follow from them, and
 /// the cost is minimized by Gauss-Newton with a dogleg trust region or an Armijo line search,
@@ -92,8 +203,14 @@ struct SolutionTpl {
 /// come from one compute_rnea_derivatives per knot by the chain rule
 /// (docs/method/idto.md#analytic-chain-rule).
 ///
-/// After construction no method allocates except the first solve() with a fresh Solution /
-/// SolverStats (their vectors are sized there).
+/// The optimizer holds the model, the environment, the problem and the parameters; every
+/// evaluation and solve is const and writes only the State it is given (docs/idto.md#state).
+/// The problem's initial state and nominal trajectory are replaced with set_initial_state and
+/// set_nominal between MPC solves. With a State made once, no solve allocates except the first
+/// with a fresh Solution / SolverStats (their vectors are sized there).
+///
+/// The Scalar parameter: double for solving; AutoDiffScalar evaluates the cost and residuals
+/// (tests check the analytic gradient and Gauss-Newton Hessian with it).
 template <typename Scalar = double>
 class TrajectoryOptimizerTpl {
  public:
@@ -105,14 +222,15 @@ class TrajectoryOptimizerTpl {
   using IterationStats = IterationStatsTpl<Scalar>;
   using Trajectory = std::vector<VectorX<Scalar>>;
   using Hessian = PentaDiagonalMatrixTpl<Scalar>;
+  using State = TrajectoryOptimizerStateTpl<Scalar>;
+  using WarmStart = WarmStartTpl<Scalar>;
 
-  /// Validates the problem (ProblemDefinitionTpl::validate) and the parameters and sizes every
-  /// buffer. The initial guess is q_t = q_init for every knot.
+  /// Validates the problem (ProblemDefinitionTpl::validate) and the parameters.
   TrajectoryOptimizerTpl(const Model& model, const Problem& problem,
                          const Parameters& parameters = {});
   /// With contact (docs/method/idto.md#contact-forces): every sphere of model.contact_spheres
-  /// against every shape of the
-  /// environment, with parameters.contact. tau includes -sum J_c^T f.
+  /// against every shape of the environment, with parameters.contact. tau includes
+  /// -sum J_c^T f.
   TrajectoryOptimizerTpl(const Model& model, const EnvironmentTpl<Scalar>& environment,
                          const Problem& problem, const Parameters& parameters = {});
 
@@ -128,96 +246,104 @@ class TrajectoryOptimizerTpl {
   /// True when solve() imposes tau_t[U] = 0.
   bool has_constraints() const { return nu_ > 0 && parameters_.equality_constraints; }
 
-  /// MPC: replaces q_init, v_init (and knot 0 of the warm start). Does not allocate.
+  // ---- the problem (what is solved) ----
+
+  /// MPC: replaces q_init, v_init. Does not allocate.
   void set_initial_state(ConstRefVectorX<Scalar> q_init, ConstRefVectorX<Scalar> v_init);
   /// Replaces the nominal trajectories (N + 1 knots each). Does not allocate.
   void set_nominal(const Trajectory& q_nom, const Trajectory& v_nom);
-  /// Warm start from a given trajectory (N + 1 knots); knot 0 is overwritten by q_init.
-  void set_initial_guess(const Trajectory& q_guess);
-  /// The current iterate (the warm start of the next solve()).
-  const Trajectory& current_trajectory() const { return q_; }
-  /// MPC shift by one knot: q_t <- q_{t+1}, the last knot repeated. Keeps Delta and D.
-  void shift_warm_start();
-  /// Resets the trust-region radius and the adaptive scale factors (cold start).
-  void reset_solver_state();
 
-  /// Runs at most max_iterations from the current iterate. Never returns NaN: on a failure the
-  /// last (best) iterate is returned with the reason in stats.
-  ExitStatus solve(Solution& solution, Stats& stats);
+  // ---- the state (where a solve starts and what it writes) ----
+
+  /// A state sized for this optimizer, on a cold start: q_t = q_init at every knot,
+  /// Delta = trust_region_initial, D = 1. Allocates.
+  State make_state() const;
+  /// Warm start from a given trajectory (N + 1 knots); knot 0 becomes q_init. Keeps Delta, D.
+  void set_initial_guess(State& state, const Trajectory& q_guess) const;
+  /// Replaces the whole warm start (a copy of an earlier one, or one read from a file); its
+  /// sizes, configurations, radius and scale factors are checked.
+  void set_warm_start(State& state, const WarmStart& warm_start) const;
+  /// MPC shift by one knot (WarmStart::shift), knot 0 set to q_init. Keeps Delta and D.
+  void shift_warm_start(State& state) const;
+  /// Resets the trust-region radius and the adaptive scale factors (cold start, same iterate).
+  void reset_solver_state(State& state) const;
+
+  /// Runs at most max_iterations from the state's warm start and leaves the result there.
+  /// Never returns NaN: on a failure the best iterate is returned with the reason in stats.
+  /// Dispatches to the trust-region or the line-search strategy (parameters.method).
+  ExitStatus solve(State& state, Solution& solution, Stats& stats) const;
 
   // ---- evaluation at arbitrary trajectories (tests, benchmarks, diagnostics) ----
+  // Each call works in a workspace of its own (allocated per call): no solve is touched.
 
   /// Cost L(q) (docs/method/idto.md#cost); q has N + 1 knots with q[0] = q_init.
-  Scalar calc_cost(const Trajectory& q);
+  Scalar calc_cost(const Trajectory& q) const;
   /// Gradient (size (N+1) nv, block 0 zero) and Gauss-Newton Hessian (block 0 identity).
-  void calc_gradient_and_hessian(const Trajectory& q, VectorX<Scalar>& g, Hessian& H);
+  void calc_gradient_and_hessian(const Trajectory& q, VectorX<Scalar>& g, Hessian& H) const;
   /// Weighted residual r with L = r^T r / 2 (docs/method/idto.md#least-squares-view), size
   /// num_residuals().
-  void calc_residuals(const Trajectory& q, VectorX<Scalar>& r);
+  void calc_residuals(const Trajectory& q, VectorX<Scalar>& r) const;
   int num_residuals() const { return (2 * N_ + 2) * nv_ + N_ * nv_; }
   /// Partials dtau_t/dq_{t+1}, dtau_t/dq_t, dtau_t/dq_{t-1} (t = 0..N-1, tangent space; blocks
   /// that refer to q_0 or q_{-1} are zero), with the configured DerivativeMethod.
   void calc_tau_partials(const Trajectory& q, Trajectory& tau, std::vector<MatrixX<Scalar>>& T_plus,
                          std::vector<MatrixX<Scalar>>& T_zero,
-                         std::vector<MatrixX<Scalar>>& T_minus);
+                         std::vector<MatrixX<Scalar>>& T_minus) const;
   /// Constraint values h = [tau_t[U]]_t, size N nu.
-  void calc_constraints(const Trajectory& q, VectorX<Scalar>& h);
+  void calc_constraints(const Trajectory& q, VectorX<Scalar>& h) const;
 
  private:
   using Clock = std::chrono::steady_clock;
-
-  // v, a, tau and tracking errors at one trajectory, with the rotation Jacobians they need
-  struct Values {
-    Trajectory v;                   // N + 1
-    Trajectory a;                   // N
-    Trajectory tau;                 // N
-    Trajectory e_q;                 // N + 1: q_nom[t] ⊖ ... i.e. difference(q_nom[t], q[t])
-    std::vector<Matrix3<Scalar>> rot_q;   // (N+1) x nfree: J_l^{-1}(e_q rotation)
-    std::vector<Matrix3<Scalar>> rot_v0;  // (N+1) x nfree: J_l^{-1}(phi_t), d v_t / d q_t
-    std::vector<Matrix3<Scalar>> rot_vm;  // (N+1) x nfree: J_r^{-1}(phi_t), -d v_t / d q_{t-1}
-    std::vector<Vector3<Scalar>> contact_force;  // (N+1) x nspheres, knot-major
-    VectorX<Scalar> h;              // N nu
-    Scalar cost = Scalar(0);
-    Scalar merit = Scalar(0);
-  };
+  using Values = internal::TrajectoryValuesTpl<Scalar>;
+  using Workspace = internal::OptimizerWorkspaceTpl<Scalar>;
 
   void check_trajectory(const Trajectory& q, const char* name) const;
+  void check_state(const State& state) const;
+  void allocate(Workspace& ws) const;
   void allocate_values(Values& values) const;
   // v_t from q_{t-1}, q_t (t >= 1) and the rotation Jacobians
   void calc_velocity(const VectorX<Scalar>& q_prev, const VectorX<Scalar>& q, VectorX<Scalar>& v,
-                     Matrix3<Scalar>* rot_v0, Matrix3<Scalar>* rot_vm);
+                     Matrix3<Scalar>* rot_v0, Matrix3<Scalar>* rot_vm) const;
   // tau = ID(q, v, a) + D v - sum J_c^T f; sphere_forces (nspheres) may be null
-  void calc_inverse_dynamics(const VectorX<Scalar>& q, const VectorX<Scalar>& v,
+  void calc_inverse_dynamics(Workspace& ws, const VectorX<Scalar>& q, const VectorX<Scalar>& v,
                              const VectorX<Scalar>& a, VectorX<Scalar>& tau,
-                             Vector3<Scalar>* sphere_forces = nullptr);
+                             Vector3<Scalar>* sphere_forces = nullptr) const;
   // tau -= sum J_c^T f at the placements of `data` (FK at q done) and velocity v; the
   // partials are accumulated if given. Returns whether any pair lies within the cutoff.
-  bool add_contact_forces(const DataTpl<Scalar>& data, const VectorX<Scalar>& v,
+  bool add_contact_forces(Workspace& ws, const DataTpl<Scalar>& data, const VectorX<Scalar>& v,
                           VectorX<Scalar>& tau, MatrixX<Scalar>* dtau_dq,
-                          MatrixX<Scalar>* dtau_dv, Vector3<Scalar>* sphere_forces);
-  // Dq, Dv += d(-sum J_c^T f)/dq, /dv at (q, v), `data` at q: exact, or central differences
+                          MatrixX<Scalar>* dtau_dv, Vector3<Scalar>* sphere_forces) const;
+  // Dq, Dv += d(-sum J_c^T f)/dq, /dv at (q, v), ws.data at q: exact, or central differences
   // in q (parameters.contact_derivatives)
-  void add_contact_derivatives(const DataTpl<Scalar>& data, const VectorX<Scalar>& q,
-                               const VectorX<Scalar>& v, MatrixX<Scalar>& Dq,
-                               MatrixX<Scalar>& Dv);
-  void calc_values(const Trajectory& q, Values& values);
-  // T+, T0, T- into T_plus_ ... from the cached values
-  void calc_partials(const Trajectory& q, const Values& values);
-  void calc_partials_analytic(const Trajectory& q, const Values& values);
-  void calc_partials_finite_differences(const Trajectory& q, const Values& values);
+  void add_contact_derivatives(Workspace& ws, const VectorX<Scalar>& q, const VectorX<Scalar>& v,
+                               MatrixX<Scalar>& Dq, MatrixX<Scalar>& Dv) const;
+  void calc_values(Workspace& ws, const Trajectory& q, Values& values) const;
+  // T+, T0, T- into ws.T_plus ... from the values
+  void calc_partials(Workspace& ws, const Trajectory& q, const Values& values) const;
+  void calc_partials_analytic(Workspace& ws, const Trajectory& q, const Values& values) const;
+  void calc_partials_finite_differences(Workspace& ws, const Trajectory& q) const;
   // tau_t from q_{t-1}, q_t, q_{t+1} only (finite-difference kernel)
-  void calc_tau_local(int t, const VectorX<Scalar>& q_prev, const VectorX<Scalar>& q,
-                      const VectorX<Scalar>& q_next, VectorX<Scalar>& tau);
-  void assemble(const Values& values);
-  void assemble_constraint_jacobian();
-  void calc_scaling();
-  // dogleg on the cached (scaled) quantities; returns the boundary flag
-  bool calc_dogleg_step(Scalar radius);
+  void calc_tau_local(Workspace& ws, int t, const VectorX<Scalar>& q_prev,
+                      const VectorX<Scalar>& q, const VectorX<Scalar>& q_next,
+                      VectorX<Scalar>& tau) const;
+  void assemble(Workspace& ws, const Values& values) const;
+  void assemble_constraint_jacobian(Workspace& ws, const VectorX<Scalar>& D) const;
+  void calc_scaling(Workspace& ws, VectorX<Scalar>& D) const;
+  // dogleg on the cached (scaled) quantities into ws.p; returns the boundary flag
+  bool calc_dogleg_step(Workspace& ws, Scalar radius) const;
   void apply_step(const Trajectory& q, const VectorX<Scalar>& dq, Trajectory& q_out) const;
-  Scalar calc_merit(const Values& values) const;
-  void fill_solution(Solution& solution) const;
+  Scalar calc_merit(const Values& values, const VectorX<Scalar>& lambda) const;
+  void fill_solution(const State& state, Solution& solution) const;
   bool check_convergence(Scalar cost_prev, Scalar cost_new, Scalar g_dot_dq, Scalar step_norm,
                          Scalar q_norm) const;
+
+  // the two halves of an iteration: derivatives and the Gauss-Newton point (shared), then one
+  // step of a globalization strategy, which returns whether it moved the iterate
+  bool prepare_iteration(State& state, IterationStats& it, Stats& stats,
+                         Clock::time_point& start) const;
+  bool trust_region_step(State& state, IterationStats& it, Clock::time_point& start) const;
+  bool linesearch_step(State& state, IterationStats& it, Stats& stats,
+                       Clock::time_point& start) const;
 
   // (s Map_a)^T x accumulated into y; Map = identity except 3x3 blocks rot[j] at free joints
   void add_map_transpose_times(Scalar s, const Matrix3<Scalar>* rot, const VectorX<Scalar>& x,
@@ -236,15 +362,9 @@ class TrajectoryOptimizerTpl {
   EnvironmentTpl<Scalar> environment_;
   Problem problem_;
   Parameters parameters_;
-  DataTpl<Scalar> data_;
-  DataTpl<Scalar> contact_data_;
   bool has_contact_ = false;
   int nspheres_ = 0;
   Scalar phi_max_;
-  std::vector<SignedDistanceTpl<Scalar>> pairs_;
-  ContactGeneralizedForceWorkspaceTpl<Scalar> contact_ws_;
-  VectorX<Scalar> tau_c_p_, tau_c_m_, q_c_pert_;
-  std::vector<char> active_dofs_;  // DoFs supporting a sphere in contact (derivative pass)
   int N_;
   int nq_;
   int nv_;
@@ -253,46 +373,14 @@ class TrajectoryOptimizerTpl {
   Scalar dt_;
   std::vector<int> free_iv_;  // angular velocity offset of each free joint
   std::vector<int> unactuated_;
-
-  // iterate and trial
-  Trajectory q_;
-  Trajectory q_trial_;
-  Values values_;
-  Values trial_values_;
-  bool values_valid_ = false;
-  bool derivatives_valid_ = false;
-
-  // partials and assembled quantities
-  std::vector<MatrixX<Scalar>> T_plus_, T_zero_, T_minus_;
-  MatrixX<Scalar> Dq_, Dv_, P_;
-  MatrixX<Scalar> U_;     // sqrt(W) [T- T0 T+] of one knot, nv x 3 nv (assembly)
-  MatrixX<Scalar> gram_;  // U^T U, lower triangle, 3 nv x 3 nv (assembly)
-  VectorX<Scalar> sqrt_w_;
-  VectorX<Scalar> g_;
-  Hessian H_;
-  Hessian H_scaled_;
-  VectorX<Scalar> D_;       // scale factors, (N+1) nv
-  VectorX<Scalar> g_scaled_;
-  VectorX<Scalar> g_merit_; // scaled merit gradient g~ + J~^T lambda
-  VectorX<Scalar> lambda_;
-  std::optional<BandedConstraintJacobianTpl<Scalar>> J_;  // only with constraints
-  PentaDiagonalSolverTpl<Scalar> hessian_solver_;
-  std::optional<ConstrainedStepTpl<Scalar>> constrained_step_;  // only with constraints
-  bool factorization_valid_ = false;
-  Scalar radius_;
-
-  // dogleg scratch (scaled space)
-  VectorX<Scalar> p_gn_, p_cauchy_, p_, Hp_, dq_;
-  // per-knot scratch
-  VectorX<Scalar> v_a_, v_b_, a_tmp_, tau_p_, tau_m_, w_tmp_, dv_tmp_;
-  VectorX<Scalar> q_a_, q_b_, q_c_, q_pert_;
-  Trajectory fd_q_;  // trajectory copy for calc_residuals / FD
 };
 
 using TrajectoryOptimizer = TrajectoryOptimizerTpl<double>;
 using Solution = SolutionTpl<double>;
 using SolverStats = SolverStatsTpl<double>;
 using IterationStats = IterationStatsTpl<double>;
+using TrajectoryOptimizerState = TrajectoryOptimizerStateTpl<double>;
+using WarmStart = WarmStartTpl<double>;
 
 /// The plan at time `time` in [0, N dt] (clamped), for a low-level controller between
 /// replans: q(s) = q_k ⊕ (lambda (q_{k+1} ⊖ q_k)), v linear between knots, tau piecewise

@@ -77,20 +77,13 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
       environment_(environment),
       problem_(problem),
       parameters_(parameters),
-      data_(model),
-      contact_data_(model),
       phi_max_(0),
-      contact_ws_(model, environment.num_shapes()),
       N_(problem.num_steps),
       nq_(model.nq),
       nv_(model.nv),
       nu_(0),
       nfree_(0),
-      dt_(problem.time_step),
-      H_(std::max(problem.num_steps + 1, 1), std::max(model.nv, 1)),
-      H_scaled_(std::max(problem.num_steps + 1, 1), std::max(model.nv, 1)),
-      hessian_solver_(std::max(problem.num_steps + 1, 1), std::max(model.nv, 1)),
-      radius_(parameters.trust_region_initial) {
+      dt_(problem.time_step) {
   problem_.validate(model_);
   parameters_.validate();
   CIMPC_CHECK_AS(ConfigError, nv_ >= 1, "TrajectoryOptimizer: the model has no degrees of freedom");
@@ -109,53 +102,54 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
   nspheres_ = static_cast<int>(model_.contact_spheres.size());
   has_contact_ = nspheres_ > 0 && environment_.num_shapes() > 0;
   if (has_contact_) phi_max_ = query_cutoff_distance(parameters_.contact);
-  pairs_.reserve(static_cast<std::size_t>(environment_.num_shapes()));
-  tau_c_p_ = VectorX<Scalar>::Zero(nv_);
-  tau_c_m_ = tau_c_p_;
-  q_c_pert_ = problem_.q_init;
-  active_dofs_.assign(static_cast<std::size_t>(nv_), 0);
+}
 
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::allocate(Workspace& ws) const {
   const int n = N_ + 1;
-  q_.assign(n, problem_.q_init);
-  q_trial_ = q_;
-  fd_q_ = q_;
-  allocate_values(values_);
-  allocate_values(trial_values_);
+  ws.pairs.reserve(static_cast<std::size_t>(environment_.num_shapes()));
+  ws.tau_c_p = VectorX<Scalar>::Zero(nv_);
+  ws.tau_c_m = ws.tau_c_p;
+  ws.q_c_pert = problem_.q_init;
+  ws.active_dofs.assign(static_cast<std::size_t>(nv_), 0);
+  ws.q_trial.assign(n, problem_.q_init);
+  allocate_values(ws.values);
+  allocate_values(ws.trial_values);
   const MatrixX<Scalar> zero = MatrixX<Scalar>::Zero(nv_, nv_);
-  T_plus_.assign(N_, zero);
-  T_zero_.assign(N_, zero);
-  T_minus_.assign(N_, zero);
-  Dq_ = zero;
-  Dv_ = zero;
-  P_ = zero;
-  U_ = MatrixX<Scalar>::Zero(nv_, 3 * nv_);
-  gram_ = MatrixX<Scalar>::Zero(3 * nv_, 3 * nv_);
-  sqrt_w_ = VectorX<Scalar>::Zero(nv_);
-  g_ = VectorX<Scalar>::Zero(n * nv_);
-  D_ = VectorX<Scalar>::Ones(n * nv_);
-  g_scaled_ = g_;
-  g_merit_ = g_;
-  p_gn_ = g_;
-  p_cauchy_ = g_;
-  p_ = g_;
-  Hp_ = g_;
-  dq_ = g_;
-  lambda_ = VectorX<Scalar>::Zero(N_ * nu_);
+  ws.T_plus.assign(N_, zero);
+  ws.T_zero.assign(N_, zero);
+  ws.T_minus.assign(N_, zero);
+  ws.Dq = zero;
+  ws.Dv = zero;
+  ws.P = zero;
+  ws.U = MatrixX<Scalar>::Zero(nv_, 3 * nv_);
+  ws.gram = MatrixX<Scalar>::Zero(3 * nv_, 3 * nv_);
+  ws.sqrt_w = VectorX<Scalar>::Zero(nv_);
+  ws.g = VectorX<Scalar>::Zero(n * nv_);
+  ws.g_scaled = ws.g;
+  ws.g_merit = ws.g;
+  ws.p_gn = ws.g;
+  ws.p_cauchy = ws.g;
+  ws.p = ws.g;
+  ws.Hp = ws.g;
+  ws.dq = ws.g;
+  ws.lambda = VectorX<Scalar>::Zero(N_ * nu_);
   if (has_constraints()) {
-    J_.emplace(N_, nu_, n, nv_);
-    constrained_step_.emplace(n, nv_, N_, nu_);
+    ws.J.emplace(N_, nu_, n, nv_);
+    ws.constrained_step.emplace(n, nv_, N_, nu_);
   }
-  v_a_ = VectorX<Scalar>::Zero(nv_);
-  v_b_ = v_a_;
-  a_tmp_ = v_a_;
-  tau_p_ = v_a_;
-  tau_m_ = v_a_;
-  w_tmp_ = v_a_;
-  dv_tmp_ = v_a_;
-  q_a_ = problem_.q_init;
-  q_b_ = q_a_;
-  q_c_ = q_a_;
-  q_pert_ = q_a_;
+  ws.v_a = VectorX<Scalar>::Zero(nv_);
+  ws.v_b = ws.v_a;
+  ws.a_tmp = ws.v_a;
+  ws.tau_p = ws.v_a;
+  ws.tau_m = ws.v_a;
+  ws.w_tmp = ws.v_a;
+  ws.dv_tmp = ws.v_a;
+  ws.q_a = problem_.q_init;
+  ws.q_b = ws.q_a;
+  ws.q_c = ws.q_a;
+  ws.q_pert = ws.q_a;
+  ws.derivatives_valid = ws.factorization_valid = false;
 }
 
 template <typename Scalar>
@@ -182,8 +176,6 @@ void TrajectoryOptimizerTpl<Scalar>::set_initial_state(ConstRefVectorX<Scalar> q
   check_vector<Scalar>(v_init, nv_, "v_init");
   problem_.q_init = q_init;
   problem_.v_init = v_init;
-  q_[0] = q_init;
-  values_valid_ = derivatives_valid_ = factorization_valid_ = false;
 }
 
 template <typename Scalar>
@@ -196,8 +188,9 @@ void TrajectoryOptimizerTpl<Scalar>::set_nominal(const Trajectory& q_nom, const 
     problem_.q_nom[t] = q_nom[t];
     problem_.v_nom[t] = v_nom[t];
   }
-  values_valid_ = derivatives_valid_ = factorization_valid_ = false;
 }
+
+// ---------------------------------------------------------------- state
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::check_trajectory(const Trajectory& q, const char* name) const {
@@ -206,25 +199,74 @@ void TrajectoryOptimizerTpl<Scalar>::check_trajectory(const Trajectory& q, const
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::set_initial_guess(const Trajectory& q_guess) {
+typename TrajectoryOptimizerTpl<Scalar>::State TrajectoryOptimizerTpl<Scalar>::make_state() const {
+  State state(model_, environment_.num_shapes(), N_);
+  state.num_steps_ = N_;
+  state.nq_ = nq_;
+  state.nv_ = nv_;
+  state.num_constraints_ = has_constraints() ? N_ * nu_ : 0;
+  state.num_spheres_ = nspheres_;
+  state.warm_start_.q.assign(N_ + 1, problem_.q_init);
+  state.warm_start_.trust_region_radius = parameters_.trust_region_initial;
+  state.warm_start_.scaling = VectorX<Scalar>::Ones((N_ + 1) * nv_);
+  allocate(state.workspace_);
+  return state;
+}
+
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::check_state(const State& state) const {
+  CIMPC_CHECK_AS(LogicError,
+                 state.num_steps_ == N_ && state.nq_ == nq_ && state.nv_ == nv_ &&
+                     state.num_constraints_ == (has_constraints() ? N_ * nu_ : 0) &&
+                     state.num_spheres_ == nspheres_,
+                 "TrajectoryOptimizer: the state was made by an optimizer of other sizes (N = " +
+                     std::to_string(state.num_steps_) + ", nv = " + std::to_string(state.nv_) +
+                     "; this one has N = " + std::to_string(N_) + ", nv = " +
+                     std::to_string(nv_) + "): use make_state()");
+}
+
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::set_initial_guess(State& state,
+                                                       const Trajectory& q_guess) const {
+  check_state(state);
   check_trajectory(q_guess, "q_guess");
-  for (int t = 1; t <= N_; ++t) q_[t] = q_guess[t];
-  q_[0] = problem_.q_init;
-  values_valid_ = derivatives_valid_ = factorization_valid_ = false;
+  Trajectory& q = state.warm_start_.q;
+  for (int t = 1; t <= N_; ++t) q[t] = q_guess[t];
+  q[0] = problem_.q_init;
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::shift_warm_start() {
-  for (int t = 0; t < N_; ++t) q_[t].swap(q_[t + 1]);
-  q_[N_] = q_[N_ - 1];
-  q_[0] = problem_.q_init;
-  values_valid_ = derivatives_valid_ = factorization_valid_ = false;
+void TrajectoryOptimizerTpl<Scalar>::set_warm_start(State& state,
+                                                    const WarmStart& warm_start) const {
+  check_state(state);
+  check_trajectory(warm_start.q, "warm_start.q");
+  const double radius = value_of(warm_start.trust_region_radius);
+  CIMPC_CHECK_AS(ConfigError, std::isfinite(radius) && radius > 0.0,
+                 "TrajectoryOptimizer: warm_start.trust_region_radius = "
+                     << radius << ", must be > 0 and finite");
+  CIMPC_CHECK_SIZE(warm_start.scaling.size(), (N_ + 1) * nv_, "warm_start.scaling");
+  for (Eigen::Index i = 0; i < warm_start.scaling.size(); ++i) {
+    const double d = value_of(warm_start.scaling[i]);
+    CIMPC_CHECK_AS(ConfigError, std::isfinite(d) && d > 0.0,
+                   "TrajectoryOptimizer: warm_start.scaling[" << i << "] = " << d
+                                                              << ", must be > 0 and finite");
+  }
+  state.warm_start_ = warm_start;
+  state.warm_start_.q[0] = problem_.q_init;
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::reset_solver_state() {
-  radius_ = parameters_.trust_region_initial;
-  D_.setOnes();
+void TrajectoryOptimizerTpl<Scalar>::shift_warm_start(State& state) const {
+  check_state(state);
+  state.warm_start_.shift();
+  state.warm_start_.q[0] = problem_.q_init;
+}
+
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::reset_solver_state(State& state) const {
+  check_state(state);
+  state.warm_start_.trust_region_radius = parameters_.trust_region_initial;
+  state.warm_start_.scaling.setOnes();
 }
 
 // ---------------------------------------------------------------- values
@@ -233,7 +275,7 @@ template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_velocity(const VectorX<Scalar>& q_prev,
                                                    const VectorX<Scalar>& q, VectorX<Scalar>& v,
                                                    Matrix3<Scalar>* rot_v0,
-                                                   Matrix3<Scalar>* rot_vm) {
+                                                   Matrix3<Scalar>* rot_vm) const {
   // v_t = (q_t ⊖ q_{t-1}) / dt with the exact log map (docs/method/idto.md#velocity-jacobians)
   difference(model_, q_prev, q, v);
   for (int j = 0; j < nfree_; ++j) {
@@ -246,73 +288,77 @@ void TrajectoryOptimizerTpl<Scalar>::calc_velocity(const VectorX<Scalar>& q_prev
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_inverse_dynamics(const VectorX<Scalar>& q,
+void TrajectoryOptimizerTpl<Scalar>::calc_inverse_dynamics(Workspace& ws,
+                                                           const VectorX<Scalar>& q,
                                                            const VectorX<Scalar>& v,
                                                            const VectorX<Scalar>& a,
                                                            VectorX<Scalar>& tau,
-                                                           Vector3<Scalar>* sphere_forces) {
+                                                           Vector3<Scalar>* sphere_forces) const {
   // tau = M a + C v - tau_g + D v - sum J_c^T f (all at the end of the interval)
-  tau = rnea(model_, data_, q, v, a);
+  tau = rnea(model_, ws.data, q, v, a);
   tau.array() += model_.damping.array() * v.array();
-  // rnea's forward pass left data_.X_WB, data_.J at q: the contact term reuses them
-  if (has_contact_) add_contact_forces(data_, v, tau, nullptr, nullptr, sphere_forces);
+  // rnea's forward pass left ws.data.X_WB, ws.data.J at q: the contact term reuses them
+  if (has_contact_) add_contact_forces(ws, ws.data, v, tau, nullptr, nullptr, sphere_forces);
 }
 
 template <typename Scalar>
-bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(const DataTpl<Scalar>& data,
+bool TrajectoryOptimizerTpl<Scalar>::add_contact_forces(Workspace& ws,
+                                                        const DataTpl<Scalar>& data,
                                                         const VectorX<Scalar>& v,
                                                         VectorX<Scalar>& tau,
                                                         MatrixX<Scalar>* dtau_dq,
                                                         MatrixX<Scalar>* dtau_dv,
-                                                        Vector3<Scalar>* sphere_forces) {
+                                                        Vector3<Scalar>* sphere_forces) const {
   // every robot sphere against every environment shape within the cutoff phi_max, at the
   // placements of `data` (forward kinematics at q already done)
   return add_contact_generalized_forces(model_, data, environment_, parameters_.contact, phi_max_,
-                                        v, tau, contact_ws_, dtau_dq, dtau_dv, sphere_forces);
+                                        v, tau, ws.contact, dtau_dq, dtau_dv, sphere_forces);
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(const DataTpl<Scalar>& data,
+void TrajectoryOptimizerTpl<Scalar>::add_contact_derivatives(Workspace& ws,
                                                              const VectorX<Scalar>& q,
                                                              const VectorX<Scalar>& v,
                                                              MatrixX<Scalar>& Dq,
-                                                             MatrixX<Scalar>& Dv) {
-  tau_c_p_.setZero();
+                                                             MatrixX<Scalar>& Dv) const {
+  const DataTpl<Scalar>& data = ws.data;
+  ws.tau_c_p.setZero();
   if (parameters_.contact_derivatives == ContactDerivativeMethod::kAnalytic) {
     // exact in q and v (docs/contact.md#into-generalized-coordinates)
-    add_contact_forces(data, v, tau_c_p_, &Dq, &Dv, nullptr);
+    add_contact_forces(ws, data, v, ws.tau_c_p, &Dq, &Dv, nullptr);
     return;
   }
   // exact in v; central differences in q over the DoFs that support a sphere in contact
-  if (!add_contact_forces(data, v, tau_c_p_, nullptr, &Dv, nullptr)) return;  // no pair
-  std::fill(active_dofs_.begin(), active_dofs_.end(), char(0));
+  if (!add_contact_forces(ws, data, v, ws.tau_c_p, nullptr, &Dv, nullptr)) return;  // no pair
+  std::fill(ws.active_dofs.begin(), ws.active_dofs.end(), char(0));
   for (int s = 0; s < nspheres_; ++s) {
     const ContactSphereTpl<Scalar>& sphere = model_.contact_spheres[s];
     const Vector3<Scalar> c = data.X_WB[sphere.body].act_point(sphere.p_BC);
-    if (calc_signed_distances(environment_, c, sphere.radius, phi_max_, pairs_) == 0) continue;
+    if (calc_signed_distances(environment_, c, sphere.radius, phi_max_, ws.pairs) == 0) continue;
     for (int i = 0; i < nv_; ++i)
-      if (model_.is_ancestor_or_self(model_.body_of_v[i], sphere.body)) active_dofs_[i] = 1;
+      if (model_.is_ancestor_or_self(model_.body_of_v[i], sphere.body)) ws.active_dofs[i] = 1;
   }
   const Scalar h = parameters_.finite_difference_step;
   for (int i = 0; i < nv_; ++i) {
-    if (!active_dofs_[i]) continue;  // the contact term does not depend on this DoF
-    dv_tmp_.setZero();
-    dv_tmp_[i] = h;
-    integrate(model_, q, dv_tmp_, q_c_pert_);
-    forward_kinematics(model_, contact_data_, q_c_pert_);
-    tau_c_p_.setZero();
-    add_contact_forces(contact_data_, v, tau_c_p_, nullptr, nullptr, nullptr);
-    dv_tmp_[i] = -h;
-    integrate(model_, q, dv_tmp_, q_c_pert_);
-    forward_kinematics(model_, contact_data_, q_c_pert_);
-    tau_c_m_.setZero();
-    add_contact_forces(contact_data_, v, tau_c_m_, nullptr, nullptr, nullptr);
-    Dq.col(i) += (tau_c_p_ - tau_c_m_) / (Scalar(2) * h);
+    if (!ws.active_dofs[i]) continue;  // the contact term does not depend on this DoF
+    ws.dv_tmp.setZero();
+    ws.dv_tmp[i] = h;
+    integrate(model_, q, ws.dv_tmp, ws.q_c_pert);
+    forward_kinematics(model_, ws.contact_data, ws.q_c_pert);
+    ws.tau_c_p.setZero();
+    add_contact_forces(ws, ws.contact_data, v, ws.tau_c_p, nullptr, nullptr, nullptr);
+    ws.dv_tmp[i] = -h;
+    integrate(model_, q, ws.dv_tmp, ws.q_c_pert);
+    forward_kinematics(model_, ws.contact_data, ws.q_c_pert);
+    ws.tau_c_m.setZero();
+    add_contact_forces(ws, ws.contact_data, v, ws.tau_c_m, nullptr, nullptr, nullptr);
+    Dq.col(i) += (ws.tau_c_p - ws.tau_c_m) / (Scalar(2) * h);
   }
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& values) {
+void TrajectoryOptimizerTpl<Scalar>::calc_values(Workspace& ws, const Trajectory& q,
+                                                 Values& values) const {
   const Problem& p = problem_;
   values.v[0] = p.v_init;
   for (int t = 1; t <= N_; ++t) {
@@ -321,14 +367,14 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& va
   }
   for (int t = 0; t < N_; ++t) {
     values.a[t] = (values.v[t + 1] - values.v[t]) / dt_;
-    calc_inverse_dynamics(q[t + 1], values.v[t + 1], values.a[t], values.tau[t],
+    calc_inverse_dynamics(ws, q[t + 1], values.v[t + 1], values.a[t], values.tau[t],
                           nspheres_ ? &values.contact_force[(t + 1) * nspheres_] : nullptr);
   }
   // contact forces at knot 0 (reported only; they do not enter the cost)
   if (has_contact_) {
-    w_tmp_.setZero();
-    forward_kinematics(model_, contact_data_, q[0]);
-    add_contact_forces(contact_data_, values.v[0], w_tmp_, nullptr, nullptr,
+    ws.w_tmp.setZero();
+    forward_kinematics(model_, ws.contact_data, q[0]);
+    add_contact_forces(ws, ws.contact_data, values.v[0], ws.w_tmp, nullptr, nullptr,
                        &values.contact_force[0]);
   }
   // tracking errors in the tangent space and their Jacobians J_l^{-1}
@@ -342,26 +388,27 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(const Trajectory& q, Values& va
   // cost
   Scalar cost(0);
   for (int t = 0; t < N_; ++t) {
-    w_tmp_ = values.v[t] - p.v_nom[t];
+    ws.w_tmp = values.v[t] - p.v_nom[t];
     cost += dt_ * ((values.e_q[t].array().square() * p.Qq.array()).sum() +
-                   (w_tmp_.array().square() * p.Qv.array()).sum() +
+                   (ws.w_tmp.array().square() * p.Qv.array()).sum() +
                    (values.tau[t].array().square() * p.R.array()).sum());
   }
-  w_tmp_ = values.v[N_] - p.v_nom[N_];
+  ws.w_tmp = values.v[N_] - p.v_nom[N_];
   cost += (values.e_q[N_].array().square() * p.Qf_q.array()).sum() +
-          (w_tmp_.array().square() * p.Qf_v.array()).sum();
+          (ws.w_tmp.array().square() * p.Qf_v.array()).sum();
   values.cost = cost;
   for (int t = 0; t < N_; ++t)
     for (int i = 0; i < nu_; ++i) values.h[t * nu_ + i] = values.tau[t][unactuated_[i]];
-  values.merit = calc_merit(values);
+  values.merit = calc_merit(values, ws.lambda);
 }
 
 template <typename Scalar>
-Scalar TrajectoryOptimizerTpl<Scalar>::calc_merit(const Values& values) const {
+Scalar TrajectoryOptimizerTpl<Scalar>::calc_merit(const Values& values,
+                                                  const VectorX<Scalar>& lambda) const {
   // phi = L + h^T lambda with lambda frozen at the current iterate
   // (docs/method/idto.md#merit-function)
   if (!has_constraints()) return values.cost;
-  return values.cost + values.h.dot(lambda_);
+  return values.cost + values.h.dot(lambda);
 }
 
 // ---------------------------------------------------------------- tangent-map helpers
@@ -414,17 +461,18 @@ void TrajectoryOptimizerTpl<Scalar>::right_multiply_map(const MatrixX<Scalar>& X
 // ---------------------------------------------------------------- partials
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_partials(const Trajectory& q, const Values& values) {
+void TrajectoryOptimizerTpl<Scalar>::calc_partials(Workspace& ws, const Trajectory& q,
+                                                   const Values& values) const {
   if (parameters_.derivatives == DerivativeMethod::kAnalytic) {
-    calc_partials_analytic(q, values);
+    calc_partials_analytic(ws, q, values);
   } else {
-    calc_partials_finite_differences(q, values);
+    calc_partials_finite_differences(ws, q);
   }
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(const Trajectory& q,
-                                                            const Values& values) {
+void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(Workspace& ws, const Trajectory& q,
+                                                            const Values& values) const {
   // chain rule with one ID derivative at (q_{t+1}, v_{t+1}, a_t)
   // (docs/method/idto.md#analytic-chain-rule):
   //   T+_t = Dq + (Dv + M/dt) V0_{t+1},  T0_t = (Dv + M/dt) V-_{t+1} - M/dt V0_t,
@@ -432,74 +480,75 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(const Trajectory& q,
   const Scalar inv_dt = Scalar(1) / dt_;
   for (int t = 0; t < N_; ++t) {
     const int k = t + 1;
-    compute_rnea_derivatives(model_, data_, q[k], values.v[k], values.a[t]);
-    Dq_ = data_.dtau_dq;
-    Dv_ = data_.dtau_dv;
-    Dv_.diagonal() += model_.damping;
-    // compute_rnea_derivatives left data_.X_WB, data_.J at q[k]
-    if (has_contact_) add_contact_derivatives(data_, q[k], values.v[k], Dq_, Dv_);
-    const MatrixX<Scalar>& M = data_.M;
-    P_ = Dv_ + inv_dt * M;
-    T_plus_[t] = Dq_;
-    right_multiply_map(P_, inv_dt, rot_at(values.rot_v0, k), T_plus_[t], true);
+    compute_rnea_derivatives(model_, ws.data, q[k], values.v[k], values.a[t]);
+    ws.Dq = ws.data.dtau_dq;
+    ws.Dv = ws.data.dtau_dv;
+    ws.Dv.diagonal() += model_.damping;
+    // compute_rnea_derivatives left ws.data.X_WB, ws.data.J at q[k]
+    if (has_contact_) add_contact_derivatives(ws, q[k], values.v[k], ws.Dq, ws.Dv);
+    const MatrixX<Scalar>& M = ws.data.M;
+    ws.P = ws.Dv + inv_dt * M;
+    ws.T_plus[t] = ws.Dq;
+    right_multiply_map(ws.P, inv_dt, rot_at(values.rot_v0, k), ws.T_plus[t], true);
     if (t >= 1) {
-      right_multiply_map(P_, -inv_dt, rot_at(values.rot_vm, k), T_zero_[t], false);
-      right_multiply_map(M, -inv_dt * inv_dt, rot_at(values.rot_v0, t), T_zero_[t], true);
+      right_multiply_map(ws.P, -inv_dt, rot_at(values.rot_vm, k), ws.T_zero[t], false);
+      right_multiply_map(M, -inv_dt * inv_dt, rot_at(values.rot_v0, t), ws.T_zero[t], true);
     } else {
-      T_zero_[t].setZero();
+      ws.T_zero[t].setZero();
     }
     if (t >= 2) {
-      right_multiply_map(M, inv_dt * inv_dt, rot_at(values.rot_vm, t), T_minus_[t], false);
+      right_multiply_map(M, inv_dt * inv_dt, rot_at(values.rot_vm, t), ws.T_minus[t], false);
     } else {
-      T_minus_[t].setZero();
+      ws.T_minus[t].setZero();
     }
   }
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_tau_local(int t, const VectorX<Scalar>& q_prev,
+void TrajectoryOptimizerTpl<Scalar>::calc_tau_local(Workspace& ws, int t,
+                                                    const VectorX<Scalar>& q_prev,
                                                     const VectorX<Scalar>& q,
                                                     const VectorX<Scalar>& q_next,
-                                                    VectorX<Scalar>& tau) {
+                                                    VectorX<Scalar>& tau) const {
   // v_t, v_{t+1}, a_t and tau_t from the three knots they depend on
   if (t == 0) {
-    v_a_ = problem_.v_init;
+    ws.v_a = problem_.v_init;
   } else {
-    calc_velocity(q_prev, q, v_a_, nullptr, nullptr);
+    calc_velocity(q_prev, q, ws.v_a, nullptr, nullptr);
   }
-  calc_velocity(q, q_next, v_b_, nullptr, nullptr);
-  a_tmp_ = (v_b_ - v_a_) / dt_;
-  calc_inverse_dynamics(q_next, v_b_, a_tmp_, tau);
+  calc_velocity(q, q_next, ws.v_b, nullptr, nullptr);
+  ws.a_tmp = (ws.v_b - ws.v_a) / dt_;
+  calc_inverse_dynamics(ws, q_next, ws.v_b, ws.a_tmp, tau);
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_partials_finite_differences(const Trajectory& q,
-                                                                      const Values&) {
+void TrajectoryOptimizerTpl<Scalar>::calc_partials_finite_differences(Workspace& ws,
+                                                                      const Trajectory& q) const {
   // central differences of tau_t in the tangent space of q_{t-1}, q_t, q_{t+1}
   const Scalar h = parameters_.finite_difference_step;
   for (int t = 0; t < N_; ++t) {
     const VectorX<Scalar>& q_prev = t >= 1 ? q[t - 1] : q[t];
     for (int which = 0; which < 3; ++which) {
       const int s = t - 1 + which;  // knot perturbed
-      MatrixX<Scalar>& T = which == 0 ? T_minus_[t] : (which == 1 ? T_zero_[t] : T_plus_[t]);
+      MatrixX<Scalar>& T = which == 0 ? ws.T_minus[t] : (which == 1 ? ws.T_zero[t] : ws.T_plus[t]);
       if (s < 1) {
         T.setZero();
         continue;
       }
       for (int i = 0; i < nv_; ++i) {
         for (int sign = 0; sign < 2; ++sign) {
-          dv_tmp_.setZero();
-          dv_tmp_[i] = sign == 0 ? h : -h;
-          integrate(model_, q[s], dv_tmp_, q_pert_);
-          q_a_ = q_prev;
-          q_b_ = q[t];
-          q_c_ = q[t + 1];
-          if (which == 0) q_a_ = q_pert_;
-          if (which == 1) q_b_ = q_pert_;
-          if (which == 2) q_c_ = q_pert_;
-          calc_tau_local(t, q_a_, q_b_, q_c_, sign == 0 ? tau_p_ : tau_m_);
+          ws.dv_tmp.setZero();
+          ws.dv_tmp[i] = sign == 0 ? h : -h;
+          integrate(model_, q[s], ws.dv_tmp, ws.q_pert);
+          ws.q_a = q_prev;
+          ws.q_b = q[t];
+          ws.q_c = q[t + 1];
+          if (which == 0) ws.q_a = ws.q_pert;
+          if (which == 1) ws.q_b = ws.q_pert;
+          if (which == 2) ws.q_c = ws.q_pert;
+          calc_tau_local(ws, t, ws.q_a, ws.q_b, ws.q_c, sign == 0 ? ws.tau_p : ws.tau_m);
         }
-        T.col(i) = (tau_p_ - tau_m_) / (Scalar(2) * h);
+        T.col(i) = (ws.tau_p - ws.tau_m) / (Scalar(2) * h);
       }
     }
   }
@@ -508,91 +557,91 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_finite_differences(const Traj
 // ---------------------------------------------------------------- assembly
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::assemble(const Values& values) {
+void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& values) const {
   const Problem& p = problem_;
   const Scalar inv_dt = Scalar(1) / dt_;
-  H_.set_zero();
-  g_.setZero();
+  ws.H.set_zero();
+  ws.g.setZero();
   // position tracking, knots 1..N: residual e_q[t], Jacobian Map(J_l^{-1}(e))
   for (int t = 1; t <= N_; ++t) {
     const bool terminal = t == N_;
     if (terminal) {
-      w_tmp_ = Scalar(2) * p.Qf_q;
+      ws.w_tmp = Scalar(2) * p.Qf_q;
     } else {
-      w_tmp_ = Scalar(2) * dt_ * p.Qq;
+      ws.w_tmp = Scalar(2) * dt_ * p.Qq;
     }
     const Matrix3<Scalar>* E = rot_at(values.rot_q, t);
-    dv_tmp_ = w_tmp_.cwiseProduct(values.e_q[t]);
-    add_map_transpose_times(Scalar(1), E, dv_tmp_, g_.segment(t * nv_, nv_));
-    add_map_gram(Scalar(1), E, Scalar(1), E, w_tmp_, H_.C(t));
+    ws.dv_tmp = ws.w_tmp.cwiseProduct(values.e_q[t]);
+    add_map_transpose_times(Scalar(1), E, ws.dv_tmp, ws.g.segment(t * nv_, nv_));
+    add_map_gram(Scalar(1), E, Scalar(1), E, ws.w_tmp, ws.H.C(t));
   }
   // velocity tracking, knots 1..N: V0_t on q_t, V-_t on q_{t-1}
   for (int t = 1; t <= N_; ++t) {
     const bool terminal = t == N_;
     if (terminal) {
-      w_tmp_ = Scalar(2) * p.Qf_v;
+      ws.w_tmp = Scalar(2) * p.Qf_v;
     } else {
-      w_tmp_ = Scalar(2) * dt_ * p.Qv;
+      ws.w_tmp = Scalar(2) * dt_ * p.Qv;
     }
-    dv_tmp_ = w_tmp_.cwiseProduct(values.v[t] - p.v_nom[t]);
+    ws.dv_tmp = ws.w_tmp.cwiseProduct(values.v[t] - p.v_nom[t]);
     const Matrix3<Scalar>* R0 = rot_at(values.rot_v0, t);
     const Matrix3<Scalar>* Rm = rot_at(values.rot_vm, t);
-    add_map_transpose_times(inv_dt, R0, dv_tmp_, g_.segment(t * nv_, nv_));
-    add_map_gram(inv_dt, R0, inv_dt, R0, w_tmp_, H_.C(t));
+    add_map_transpose_times(inv_dt, R0, ws.dv_tmp, ws.g.segment(t * nv_, nv_));
+    add_map_gram(inv_dt, R0, inv_dt, R0, ws.w_tmp, ws.H.C(t));
     if (t - 1 >= 1) {
-      add_map_transpose_times(-inv_dt, Rm, dv_tmp_, g_.segment((t - 1) * nv_, nv_));
-      add_map_gram(-inv_dt, Rm, -inv_dt, Rm, w_tmp_, H_.C(t - 1));
-      add_map_gram(inv_dt, R0, -inv_dt, Rm, w_tmp_, H_.B(t));
+      add_map_transpose_times(-inv_dt, Rm, ws.dv_tmp, ws.g.segment((t - 1) * nv_, nv_));
+      add_map_gram(-inv_dt, Rm, -inv_dt, Rm, ws.w_tmp, ws.H.C(t - 1));
+      add_map_gram(inv_dt, R0, -inv_dt, Rm, ws.w_tmp, ws.H.B(t));
     }
   }
   // generalized forces, t = 0..N-1: T+ on q_{t+1}, T0 on q_t, T- on q_{t-1}. With
   // U = sqrt(W) [T- T0 T+] (the blocks present at t), the six Hessian blocks of knot t are the
   // lower block triangle of U^T U: one symmetric rank-nv update of a (3 nv)^2 scratch instead
   // of six dense products (C blocks: lower triangle only, mirrored below).
-  w_tmp_ = Scalar(2) * dt_ * p.R;
-  sqrt_w_ = w_tmp_.cwiseSqrt();
+  ws.w_tmp = Scalar(2) * dt_ * p.R;
+  ws.sqrt_w = ws.w_tmp.cwiseSqrt();
   for (int t = 0; t < N_; ++t) {
-    dv_tmp_ = w_tmp_.cwiseProduct(values.tau[t]);
-    const MatrixX<Scalar>& Tp = T_plus_[t];
-    const MatrixX<Scalar>& T0 = T_zero_[t];
-    const MatrixX<Scalar>& Tm = T_minus_[t];
-    g_.segment((t + 1) * nv_, nv_).noalias() += Tp.transpose() * dv_tmp_;
-    if (t >= 1) g_.segment(t * nv_, nv_).noalias() += T0.transpose() * dv_tmp_;
-    if (t >= 2) g_.segment((t - 1) * nv_, nv_).noalias() += Tm.transpose() * dv_tmp_;
+    ws.dv_tmp = ws.w_tmp.cwiseProduct(values.tau[t]);
+    const MatrixX<Scalar>& Tp = ws.T_plus[t];
+    const MatrixX<Scalar>& T0 = ws.T_zero[t];
+    const MatrixX<Scalar>& Tm = ws.T_minus[t];
+    ws.g.segment((t + 1) * nv_, nv_).noalias() += Tp.transpose() * ws.dv_tmp;
+    if (t >= 1) ws.g.segment(t * nv_, nv_).noalias() += T0.transpose() * ws.dv_tmp;
+    if (t >= 2) ws.g.segment((t - 1) * nv_, nv_).noalias() += Tm.transpose() * ws.dv_tmp;
     // blocks present: T- (t >= 2), T0 (t >= 1), T+; columns of U in that order
     const int nb = std::min(t, 2) + 1;
     const int first = t + 1 - (nb - 1);  // knot of the first present block
     int col = 0;
     if (t >= 2) {
-      U_.middleCols(col, nv_).noalias() = sqrt_w_.asDiagonal() * Tm;
+      ws.U.middleCols(col, nv_).noalias() = ws.sqrt_w.asDiagonal() * Tm;
       col += nv_;
     }
     if (t >= 1) {
-      U_.middleCols(col, nv_).noalias() = sqrt_w_.asDiagonal() * T0;
+      ws.U.middleCols(col, nv_).noalias() = ws.sqrt_w.asDiagonal() * T0;
       col += nv_;
     }
-    U_.middleCols(col, nv_).noalias() = sqrt_w_.asDiagonal() * Tp;
+    ws.U.middleCols(col, nv_).noalias() = ws.sqrt_w.asDiagonal() * Tp;
     const int w = nb * nv_;
-    auto G = gram_.topLeftCorner(w, w);
+    auto G = ws.gram.topLeftCorner(w, w);
     G.template triangularView<Eigen::Lower>().setZero();
-    G.template selfadjointView<Eigen::Lower>().rankUpdate(U_.leftCols(w).transpose());
+    G.template selfadjointView<Eigen::Lower>().rankUpdate(ws.U.leftCols(w).transpose());
     for (int i = 0; i < nb; ++i) {
       const int ki = first + i;
-      H_.C(ki).template triangularView<Eigen::Lower>() += G.block(i * nv_, i * nv_, nv_, nv_);
-      if (i >= 1) H_.B(ki) += G.block(i * nv_, (i - 1) * nv_, nv_, nv_);
-      if (i >= 2) H_.A(ki) += G.block(i * nv_, (i - 2) * nv_, nv_, nv_);
+      ws.H.C(ki).template triangularView<Eigen::Lower>() += G.block(i * nv_, i * nv_, nv_, nv_);
+      if (i >= 1) ws.H.B(ki) += G.block(i * nv_, (i - 1) * nv_, nv_, nv_);
+      if (i >= 2) ws.H.A(ki) += G.block(i * nv_, (i - 2) * nv_, nv_, nv_);
     }
   }
   // the C blocks got the torque terms in their lower triangles only: mirror them
   for (int t = 1; t <= N_; ++t) {
-    H_.C(t).template triangularView<Eigen::StrictlyUpper>() = H_.C(t).transpose();
+    ws.H.C(t).template triangularView<Eigen::StrictlyUpper>() = ws.H.C(t).transpose();
   }
   // frozen knot 0
-  H_.C(0).setIdentity();
+  ws.H.C(0).setIdentity();
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_scaling() {
+void TrajectoryOptimizerTpl<Scalar>::calc_scaling(Workspace& ws, VectorX<Scalar>& D) const {
   // D_ii from diag(H); entries with H_ii <= 1 stay unscaled, block 0 has D = 1
   const bool adaptive = parameters_.scaling_method == ScalingMethod::kAdaptiveSqrt ||
                         parameters_.scaling_method == ScalingMethod::kAdaptiveDoubleSqrt;
@@ -603,41 +652,42 @@ void TrajectoryOptimizerTpl<Scalar>::calc_scaling() {
     for (int i = 0; i < nv_; ++i) {
       const int idx = t * nv_ + i;
       if (!parameters_.scaling || t == 0) {
-        D_[idx] = Scalar(1);
+        D[idx] = Scalar(1);
         continue;
       }
-      const Scalar Hii = H_.C(t)(i, i);
+      const Scalar Hii = ws.H.C(t)(i, i);
       Scalar d = Scalar(1);
       if (Hii > Scalar(1)) d = pow(Hii, double_sqrt ? Scalar(-0.25) : Scalar(-0.5));
-      D_[idx] = std::min(adaptive ? D_[idx] : Scalar(1), d);
+      D[idx] = std::min(adaptive ? D[idx] : Scalar(1), d);
     }
   }
   // H~ = D H D block by block, g~ = D g
   for (int t = 0; t <= N_; ++t) {
-    const auto Dt = D_.segment(t * nv_, nv_);
-    H_scaled_.C(t) = Dt.asDiagonal() * H_.C(t) * Dt.asDiagonal();
+    const auto Dt = D.segment(t * nv_, nv_);
+    ws.H_scaled.C(t) = Dt.asDiagonal() * ws.H.C(t) * Dt.asDiagonal();
     if (t >= 1) {
-      H_scaled_.B(t) = Dt.asDiagonal() * H_.B(t) * D_.segment((t - 1) * nv_, nv_).asDiagonal();
+      ws.H_scaled.B(t) = Dt.asDiagonal() * ws.H.B(t) * D.segment((t - 1) * nv_, nv_).asDiagonal();
     }
     if (t >= 2) {
-      H_scaled_.A(t) = Dt.asDiagonal() * H_.A(t) * D_.segment((t - 2) * nv_, nv_).asDiagonal();
+      ws.H_scaled.A(t) = Dt.asDiagonal() * ws.H.A(t) * D.segment((t - 2) * nv_, nv_).asDiagonal();
     }
   }
-  g_scaled_ = D_.cwiseProduct(g_);
+  ws.g_scaled = D.cwiseProduct(ws.g);
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::assemble_constraint_jacobian() {
+void TrajectoryOptimizerTpl<Scalar>::assemble_constraint_jacobian(Workspace& ws,
+                                                                  const VectorX<Scalar>& D) const {
   // row block r = tau_r[U]; columns r+1 (T+), r (T0, r >= 1), r-1 (T-, r >= 2); J~ = J D
-  auto& J = *J_;
+  auto& J = *ws.J;
   for (int r = 0; r < N_; ++r) {
     for (int i = 0; i < nu_; ++i) {
       const int row = unactuated_[i];
-      J.Jp(r).row(i) = T_plus_[r].row(row).cwiseProduct(D_.segment((r + 1) * nv_, nv_).transpose());
-      J.Jt(r).row(i) = T_zero_[r].row(row).cwiseProduct(D_.segment(r * nv_, nv_).transpose());
+      J.Jp(r).row(i) = ws.T_plus[r].row(row).cwiseProduct(D.segment((r + 1) * nv_, nv_).transpose());
+      J.Jt(r).row(i) = ws.T_zero[r].row(row).cwiseProduct(D.segment(r * nv_, nv_).transpose());
       if (r >= 1) {
         J.Jm(r).row(i) =
-            T_minus_[r].row(row).cwiseProduct(D_.segment((r - 1) * nv_, nv_).transpose());
+            ws.T_minus[r].row(row).cwiseProduct(D.segment((r - 1) * nv_, nv_).transpose());
       }
     }
   }
@@ -646,32 +696,32 @@ void TrajectoryOptimizerTpl<Scalar>::assemble_constraint_jacobian() {
 // ---------------------------------------------------------------- step
 
 template <typename Scalar>
-bool TrajectoryOptimizerTpl<Scalar>::calc_dogleg_step(Scalar radius) {
+bool TrajectoryOptimizerTpl<Scalar>::calc_dogleg_step(Workspace& ws, Scalar radius) const {
   using std::sqrt;
   const Scalar eps = std::numeric_limits<Scalar>::epsilon();
   // Cauchy point along the (merit) gradient: p_U = -(g^T g / g^T H g) g
-  H_scaled_.multiply(g_merit_, Hp_);
-  const Scalar gg = g_merit_.squaredNorm();
-  const Scalar gHg = g_merit_.dot(Hp_);
+  ws.H_scaled.multiply(ws.g_merit, ws.Hp);
+  const Scalar gg = ws.g_merit.squaredNorm();
+  const Scalar gHg = ws.g_merit.dot(ws.Hp);
   const Scalar alpha = gHg > Scalar(0) ? gg / gHg : Scalar(0);
-  p_cauchy_ = -alpha * g_merit_;
-  const Scalar norm_u = p_cauchy_.norm();
+  ws.p_cauchy = -alpha * ws.g_merit;
+  const Scalar norm_u = ws.p_cauchy.norm();
   if (norm_u >= radius) {
-    p_ = (radius / norm_u) * p_cauchy_;
+    ws.p = (radius / norm_u) * ws.p_cauchy;
     return true;
   }
-  if (p_gn_.norm() <= radius) {
-    p_ = p_gn_;
+  if (ws.p_gn.norm() <= radius) {
+    ws.p = ws.p_gn;
     return false;
   }
   // |p_U + s (p_H - p_U)| = Delta, computed relative to Delta for round-off
-  p_ = (p_gn_ - p_cauchy_) / radius;
-  const Scalar a = p_.squaredNorm();
-  const Scalar b = Scalar(2) * (p_cauchy_ / radius).dot(p_);
-  const Scalar c = (p_cauchy_ / radius).squaredNorm() - Scalar(1);
+  ws.p = (ws.p_gn - ws.p_cauchy) / radius;
+  const Scalar a = ws.p.squaredNorm();
+  const Scalar b = Scalar(2) * (ws.p_cauchy / radius).dot(ws.p);
+  const Scalar c = (ws.p_cauchy / radius).squaredNorm() - Scalar(1);
   Scalar s = a < eps ? -c / b : (-b + sqrt(b * b - Scalar(4) * a * c)) / (Scalar(2) * a);
   s = std::clamp(s, Scalar(0), Scalar(1));
-  p_ = p_cauchy_ + s * (p_gn_ - p_cauchy_);
+  ws.p = ws.p_cauchy + s * (ws.p_gn - ws.p_cauchy);
   return true;
 }
 
@@ -701,147 +751,54 @@ bool TrajectoryOptimizerTpl<Scalar>::check_convergence(Scalar cost_prev, Scalar 
 // ---------------------------------------------------------------- solve
 
 template <typename Scalar>
-ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stats) {
-  using std::abs;
+ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(State& state, Solution& solution,
+                                                 Stats& stats) const {
   using std::isfinite;
   const auto solve_start = Clock::now();
+  check_state(state);
+  Workspace& ws = state.workspace_;
+  Trajectory& q = state.warm_start_.q;
+  q[0] = problem_.q_init;
   stats.iterations.clear();
   stats.iterations.reserve(static_cast<std::size_t>(parameters_.max_iterations));
   stats.status = ExitStatus::kMaxIterations;
   stats.reason = "iteration budget exhausted";
-  lambda_.setZero();
-  calc_values(q_, values_);
-  values_valid_ = true;
-  derivatives_valid_ = factorization_valid_ = false;
-  stats.initial_cost = values_.cost;
-  if (!isfinite(values_.cost)) {
+  ws.lambda.setZero();
+  calc_values(ws, q, ws.values);
+  ws.derivatives_valid = ws.factorization_valid = false;
+  stats.initial_cost = ws.values.cost;
+  if (!isfinite(ws.values.cost)) {
     stats.status = ExitStatus::kNonFinite;
     stats.reason = "the cost of the initial guess is not finite";
   }
-  const bool constrained = has_constraints();
-  int k = 0;
-  for (; k < parameters_.max_iterations && stats.status == ExitStatus::kMaxIterations; ++k) {
+  for (int k = 0; k < parameters_.max_iterations && stats.status == ExitStatus::kMaxIterations;
+       ++k) {
     const auto iteration_start = Clock::now();
     IterationStats it;
     it.iteration = k;
-    it.cost = values_.cost;
-    it.trust_region_radius = radius_;
-    it.constraint_violation = nu_ > 0 ? values_.h.cwiseAbs().maxCoeff() : Scalar(0);
-
-    // derivatives, gradient, Hessian, scaling, constraints: cached per iterate
-    if (!derivatives_valid_) {
-      auto start = Clock::now();
-      calc_partials(q_, values_);
-      it.time_derivatives_ms = internal::elapsed_ms(start);
-      start = Clock::now();
-      assemble(values_);
-      calc_scaling();
-      if (constrained) assemble_constraint_jacobian();
-      it.time_assembly_ms = internal::elapsed_ms(start);
-      derivatives_valid_ = true;
-      if (!g_.allFinite()) {
-        stats.status = ExitStatus::kNonFinite;
-        stats.reason = "the gradient is not finite at the current iterate";
-        it.time_total_ms = internal::elapsed_ms(iteration_start);
-        stats.iterations.push_back(it);
-        break;
-      }
-    }
-    it.gradient_norm = g_.norm();
-
-    // Gauss-Newton point (and multipliers): one factorization per iterate
+    it.cost = ws.values.cost;
+    it.trust_region_radius = state.warm_start_.trust_region_radius;
+    it.constraint_violation = nu_ > 0 ? ws.values.h.cwiseAbs().maxCoeff() : Scalar(0);
     auto start = Clock::now();
-    if (!factorization_valid_) {
-      const Eigen::ComputationInfo info =
-          constrained ? constrained_step_->compute(H_scaled_, *J_)
-                      : hessian_solver_.compute_with_damping(H_scaled_);
-      if (info != Eigen::Success) {
-        stats.status = ExitStatus::kFactorizationFailed;
-        stats.reason = constrained ? "the KKT factorization failed (even with damping)"
-                                   : "the Hessian factorization failed (even with damping)";
-        it.time_factorization_ms = internal::elapsed_ms(start);
-        it.time_total_ms = internal::elapsed_ms(iteration_start);
-        stats.iterations.push_back(it);
-        break;
-      }
-      it.time_factorization_ms = internal::elapsed_ms(start);
-      start = Clock::now();
-      if (constrained) {
-        constrained_step_->solve(g_scaled_, values_.h, p_gn_, lambda_);
-        // merit gradient g~ + J~^T lambda; Hp_ as scratch
-        J_->multiply_transpose(lambda_, Hp_);
-        g_merit_ = g_scaled_ + Hp_;
-        values_.merit = calc_merit(values_);
-      } else {
-        hessian_solver_.solve(g_scaled_, p_gn_);
-        p_gn_ = -p_gn_;
-        g_merit_ = g_scaled_;
-      }
-      factorization_valid_ = true;
+    if (!prepare_iteration(state, it, stats, start)) {
+      it.time_total_ms = internal::elapsed_ms(iteration_start);
+      stats.iterations.push_back(it);
+      break;
     }
-
-    bool accepted = false;
-    if (parameters_.method == SolverMethod::kTrustRegion) {
-      const bool boundary = calc_dogleg_step(radius_);
-      // predicted decrease of the model, in scaled variables
-      H_scaled_.multiply(p_, Hp_);
-      const Scalar predicted = -g_merit_.dot(p_) - Scalar(0.5) * p_.dot(Hp_);
-      dq_ = D_.cwiseProduct(p_);
-      it.time_step_ms = internal::elapsed_ms(start);
-      start = Clock::now();
-      apply_step(q_, dq_, q_trial_);
-      calc_values(q_trial_, trial_values_);
-      trial_values_.merit = calc_merit(trial_values_);
-      const Scalar actual = values_.merit - trial_values_.merit;
-      internal::TrustStep<Scalar> step = internal::trust_step(actual, predicted, dt_);
-      if (!isfinite(trial_values_.cost)) step = {-std::numeric_limits<Scalar>::infinity(), false};
-      const Scalar rho = step.rho;
-      it.trust_ratio = rho;
-      it.step_norm = dq_.norm();
-      accepted = step.accepted;
-      // radius update (docs/method/idto.md#radius-update)
-      if (rho < Scalar(0.25)) {
-        radius_ = radius_ / Scalar(4);
-      } else if (rho > Scalar(0.75) && boundary) {
-        radius_ = std::min(Scalar(2) * radius_, parameters_.trust_region_max);
-      }
-    } else {
-      // Armijo on L along the Gauss-Newton direction, unscaled (ignores constraints)
-      dq_ = D_.cwiseProduct(p_gn_);
-      const Scalar slope = g_.dot(dq_);
-      it.time_step_ms = internal::elapsed_ms(start);
-      start = Clock::now();
-      Scalar alpha(1);
-      for (int ls = 0; ls < parameters_.max_linesearch_iterations; ++ls) {
-        p_ = alpha * dq_;
-        apply_step(q_, p_, q_trial_);
-        calc_values(q_trial_, trial_values_);
-        if (isfinite(trial_values_.cost) &&
-            trial_values_.cost <= values_.cost + parameters_.armijo_c * alpha * slope) {
-          accepted = true;
-          break;
-        }
-        alpha *= Scalar(0.8);
-      }
-      it.trust_ratio = Scalar(accepted ? 1 : 0);
-      it.step_norm = alpha * dq_.norm();
-      dq_ = p_;
-      if (!accepted) {
-        stats.status = ExitStatus::kLinesearchFailed;
-        stats.reason = "Armijo line search found no sufficient decrease";
-      }
-    }
-
+    const bool accepted = parameters_.method == SolverMethod::kTrustRegion
+                              ? trust_region_step(state, it, start)
+                              : linesearch_step(state, it, stats, start);
     if (accepted) {
-      const Scalar cost_prev = values_.cost;
-      std::swap(q_, q_trial_);
-      std::swap(values_, trial_values_);
-      derivatives_valid_ = factorization_valid_ = false;
+      const Scalar cost_prev = ws.values.cost;
+      std::swap(q, ws.q_trial);
+      std::swap(ws.values, ws.trial_values);
+      ws.derivatives_valid = ws.factorization_valid = false;
       if (parameters_.check_convergence) {
         Scalar q_norm(0);
-        for (int t = 0; t <= N_; ++t) q_norm += q_[t].squaredNorm();
+        for (int t = 0; t <= N_; ++t) q_norm += q[t].squaredNorm();
         using std::sqrt;
-        if (check_convergence(cost_prev, values_.cost, g_.dot(dq_), it.step_norm, sqrt(q_norm))) {
+        if (check_convergence(cost_prev, ws.values.cost, ws.g.dot(ws.dq), it.step_norm,
+                              sqrt(q_norm))) {
           stats.status = ExitStatus::kConverged;
           stats.reason = "a convergence criterion was met";
         }
@@ -853,61 +810,185 @@ ExitStatus TrajectoryOptimizerTpl<Scalar>::solve(Solution& solution, Stats& stat
     stats.iterations.push_back(it);
   }
   stats.num_iterations = static_cast<int>(stats.iterations.size());
-  stats.final_cost = values_.cost;
-  stats.max_constraint_violation = nu_ > 0 ? values_.h.cwiseAbs().maxCoeff() : Scalar(0);
-  fill_solution(solution);
+  stats.final_cost = ws.values.cost;
+  stats.max_constraint_violation = nu_ > 0 ? ws.values.h.cwiseAbs().maxCoeff() : Scalar(0);
+  fill_solution(state, solution);
   stats.solve_time_ms = internal::elapsed_ms(solve_start);
   return stats.status;
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::fill_solution(Solution& solution) const {
+bool TrajectoryOptimizerTpl<Scalar>::prepare_iteration(State& state, IterationStats& it,
+                                                       Stats& stats,
+                                                       Clock::time_point& start) const {
+  Workspace& ws = state.workspace_;
+  const bool constrained = has_constraints();
+  // derivatives, gradient, Hessian, scaling, constraints: once per iterate
+  if (!ws.derivatives_valid) {
+    calc_partials(ws, state.warm_start_.q, ws.values);
+    it.time_derivatives_ms = internal::elapsed_ms(start);
+    start = Clock::now();
+    assemble(ws, ws.values);
+    calc_scaling(ws, state.warm_start_.scaling);
+    if (constrained) assemble_constraint_jacobian(ws, state.warm_start_.scaling);
+    it.time_assembly_ms = internal::elapsed_ms(start);
+    ws.derivatives_valid = true;
+    if (!ws.g.allFinite()) {
+      stats.status = ExitStatus::kNonFinite;
+      stats.reason = "the gradient is not finite at the current iterate";
+      return false;
+    }
+  }
+  it.gradient_norm = ws.g.norm();
+
+  // Gauss-Newton point (and multipliers): one factorization per iterate
+  start = Clock::now();
+  if (ws.factorization_valid) return true;
+  const Eigen::ComputationInfo info =
+      constrained ? ws.constrained_step->compute(ws.H_scaled, *ws.J)
+                  : ws.hessian_solver.compute_with_damping(ws.H_scaled);
+  it.time_factorization_ms = internal::elapsed_ms(start);
+  if (info != Eigen::Success) {
+    stats.status = ExitStatus::kFactorizationFailed;
+    stats.reason = constrained ? "the KKT factorization failed (even with damping)"
+                               : "the Hessian factorization failed (even with damping)";
+    return false;
+  }
+  start = Clock::now();
+  if (constrained) {
+    ws.constrained_step->solve(ws.g_scaled, ws.values.h, ws.p_gn, ws.lambda);
+    // merit gradient g~ + J~^T lambda; Hp as scratch
+    ws.J->multiply_transpose(ws.lambda, ws.Hp);
+    ws.g_merit = ws.g_scaled + ws.Hp;
+    ws.values.merit = calc_merit(ws.values, ws.lambda);
+  } else {
+    ws.hessian_solver.solve(ws.g_scaled, ws.p_gn);
+    ws.p_gn = -ws.p_gn;
+    ws.g_merit = ws.g_scaled;
+  }
+  ws.factorization_valid = true;
+  return true;
+}
+
+template <typename Scalar>
+bool TrajectoryOptimizerTpl<Scalar>::trust_region_step(State& state, IterationStats& it,
+                                                       Clock::time_point& start) const {
+  using std::isfinite;
+  Workspace& ws = state.workspace_;
+  Scalar& radius = state.warm_start_.trust_region_radius;
+  const bool boundary = calc_dogleg_step(ws, radius);
+  // predicted decrease of the model, in scaled variables
+  ws.H_scaled.multiply(ws.p, ws.Hp);
+  const Scalar predicted = -ws.g_merit.dot(ws.p) - Scalar(0.5) * ws.p.dot(ws.Hp);
+  ws.dq = state.warm_start_.scaling.cwiseProduct(ws.p);
+  it.time_step_ms = internal::elapsed_ms(start);
+  start = Clock::now();
+  apply_step(state.warm_start_.q, ws.dq, ws.q_trial);
+  calc_values(ws, ws.q_trial, ws.trial_values);
+  ws.trial_values.merit = calc_merit(ws.trial_values, ws.lambda);
+  const Scalar actual = ws.values.merit - ws.trial_values.merit;
+  internal::TrustStep<Scalar> step = internal::trust_step(actual, predicted, dt_);
+  if (!isfinite(ws.trial_values.cost)) step = {-std::numeric_limits<Scalar>::infinity(), false};
+  it.trust_ratio = step.rho;
+  it.step_norm = ws.dq.norm();
+  // radius update (docs/method/idto.md#radius-update)
+  if (step.rho < Scalar(0.25)) {
+    radius = radius / Scalar(4);
+  } else if (step.rho > Scalar(0.75) && boundary) {
+    radius = std::min(Scalar(2) * radius, parameters_.trust_region_max);
+  }
+  return step.accepted;
+}
+
+template <typename Scalar>
+bool TrajectoryOptimizerTpl<Scalar>::linesearch_step(State& state, IterationStats& it,
+                                                     Stats& stats,
+                                                     Clock::time_point& start) const {
+  using std::isfinite;
+  Workspace& ws = state.workspace_;
+  // Armijo on L along the Gauss-Newton direction, unscaled (ignores constraints)
+  ws.dq = state.warm_start_.scaling.cwiseProduct(ws.p_gn);
+  const Scalar slope = ws.g.dot(ws.dq);
+  it.time_step_ms = internal::elapsed_ms(start);
+  start = Clock::now();
+  bool accepted = false;
+  Scalar alpha(1);
+  for (int ls = 0; ls < parameters_.max_linesearch_iterations; ++ls) {
+    ws.p = alpha * ws.dq;
+    apply_step(state.warm_start_.q, ws.p, ws.q_trial);
+    calc_values(ws, ws.q_trial, ws.trial_values);
+    if (isfinite(ws.trial_values.cost) &&
+        ws.trial_values.cost <= ws.values.cost + parameters_.armijo_c * alpha * slope) {
+      accepted = true;
+      break;
+    }
+    alpha *= Scalar(0.8);
+  }
+  it.trust_ratio = Scalar(accepted ? 1 : 0);
+  it.step_norm = alpha * ws.dq.norm();
+  ws.dq = ws.p;
+  if (!accepted) {
+    stats.status = ExitStatus::kLinesearchFailed;
+    stats.reason = "Armijo line search found no sufficient decrease";
+  }
+  return accepted;
+}
+
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::fill_solution(const State& state, Solution& solution) const {
+  const Trajectory& q = state.warm_start_.q;
+  const Values& values = state.workspace_.values;
   solution.q.resize(N_ + 1);
   solution.v.resize(N_ + 1);
   solution.tau.resize(N_);
   for (int t = 0; t <= N_; ++t) {
-    solution.q[t] = q_[t];
-    solution.v[t] = values_.v[t];
-    if (t < N_) solution.tau[t] = values_.tau[t];
+    solution.q[t] = q[t];
+    solution.v[t] = values.v[t];
+    if (t < N_) solution.tau[t] = values.tau[t];
   }
   solution.contact_forces.resize(N_ + 1);
   for (int t = 0; t <= N_; ++t) {
     solution.contact_forces[t].resize(nspheres_);
     for (int s = 0; s < nspheres_; ++s)
-      solution.contact_forces[t][s] = values_.contact_force[t * nspheres_ + s];
+      solution.contact_forces[t][s] = values.contact_force[t * nspheres_ + s];
   }
-  solution.cost = values_.cost;
+  solution.cost = values.cost;
 }
 
 // ---------------------------------------------------------------- evaluation API
 
 template <typename Scalar>
-Scalar TrajectoryOptimizerTpl<Scalar>::calc_cost(const Trajectory& q) {
+Scalar TrajectoryOptimizerTpl<Scalar>::calc_cost(const Trajectory& q) const {
   check_trajectory(q, "q");
-  calc_values(q, trial_values_);
-  values_valid_ = false;
-  return trial_values_.cost;
+  State scratch = make_state();
+  Workspace& ws = scratch.workspace_;
+  calc_values(ws, q, ws.values);
+  return ws.values.cost;
 }
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_gradient_and_hessian(const Trajectory& q,
-                                                               VectorX<Scalar>& g, Hessian& H) {
+                                                               VectorX<Scalar>& g,
+                                                               Hessian& H) const {
   check_trajectory(q, "q");
-  calc_values(q, trial_values_);
-  calc_partials(q, trial_values_);
-  assemble(trial_values_);
-  g = g_;
-  H = H_;
-  values_valid_ = derivatives_valid_ = factorization_valid_ = false;
+  State scratch = make_state();
+  Workspace& ws = scratch.workspace_;
+  calc_values(ws, q, ws.values);
+  calc_partials(ws, q, ws.values);
+  assemble(ws, ws.values);
+  g = ws.g;
+  H = ws.H;
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX<Scalar>& r) {
+void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX<Scalar>& r) const {
   // sqrt(2 dt Q) blocks for t = 0..N-1, then the terminal ones
   using std::sqrt;
   check_trajectory(q, "q");
-  calc_values(q, trial_values_);
-  values_valid_ = false;
+  State scratch = make_state();
+  Workspace& ws = scratch.workspace_;
+  calc_values(ws, q, ws.values);
+  const Values& values = ws.values;
   const Problem& p = problem_;
   r.resize(num_residuals());
   int row = 0;
@@ -917,35 +998,38 @@ void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX
   };
   const Scalar running = Scalar(2) * dt_;
   for (int t = 0; t < N_; ++t) {
-    put(trial_values_.e_q[t], p.Qq, running);
-    put(VectorX<Scalar>(trial_values_.v[t] - p.v_nom[t]), p.Qv, running);
-    put(trial_values_.tau[t], p.R, running);
+    put(values.e_q[t], p.Qq, running);
+    put(VectorX<Scalar>(values.v[t] - p.v_nom[t]), p.Qv, running);
+    put(values.tau[t], p.R, running);
   }
-  put(trial_values_.e_q[N_], p.Qf_q, Scalar(2));
-  put(VectorX<Scalar>(trial_values_.v[N_] - p.v_nom[N_]), p.Qf_v, Scalar(2));
+  put(values.e_q[N_], p.Qf_q, Scalar(2));
+  put(VectorX<Scalar>(values.v[N_] - p.v_nom[N_]), p.Qf_v, Scalar(2));
 }
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_tau_partials(const Trajectory& q, Trajectory& tau,
                                                        std::vector<MatrixX<Scalar>>& T_plus,
                                                        std::vector<MatrixX<Scalar>>& T_zero,
-                                                       std::vector<MatrixX<Scalar>>& T_minus) {
+                                                       std::vector<MatrixX<Scalar>>& T_minus) const {
   check_trajectory(q, "q");
-  calc_values(q, trial_values_);
-  calc_partials(q, trial_values_);
-  tau = trial_values_.tau;
-  T_plus = T_plus_;
-  T_zero = T_zero_;
-  T_minus = T_minus_;
-  values_valid_ = derivatives_valid_ = factorization_valid_ = false;
+  State scratch = make_state();
+  Workspace& ws = scratch.workspace_;
+  calc_values(ws, q, ws.values);
+  calc_partials(ws, q, ws.values);
+  tau = ws.values.tau;
+  T_plus = ws.T_plus;
+  T_zero = ws.T_zero;
+  T_minus = ws.T_minus;
 }
 
 template <typename Scalar>
-void TrajectoryOptimizerTpl<Scalar>::calc_constraints(const Trajectory& q, VectorX<Scalar>& h) {
+void TrajectoryOptimizerTpl<Scalar>::calc_constraints(const Trajectory& q,
+                                                      VectorX<Scalar>& h) const {
   check_trajectory(q, "q");
-  calc_values(q, trial_values_);
-  values_valid_ = false;
-  h = trial_values_.h;
+  State scratch = make_state();
+  Workspace& ws = scratch.workspace_;
+  calc_values(ws, q, ws.values);
+  h = ws.values.h;
 }
 
 }  // namespace cimpc::idto

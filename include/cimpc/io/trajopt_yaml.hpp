@@ -267,14 +267,16 @@ inline idto::ExitStatus solve_trajopt(const TrajoptConfig& config, idto::Solutio
           ? idto::TrajectoryOptimizer(config.model, config.environment, config.problem, config.solver)
           : idto::TrajectoryOptimizer(config.model, config.problem, config.solver);
   const auto& p = config.problem;
+  idto::TrajectoryOptimizerState state = optimizer.make_state();
   switch (config.initial_guess) {
     case InitialGuess::kInitial: break;
-    case InitialGuess::kNominal: optimizer.set_initial_guess(p.q_nom); break;
+    case InitialGuess::kNominal: optimizer.set_initial_guess(state, p.q_nom); break;
     case InitialGuess::kGoal:
-      optimizer.set_initial_guess(std::vector<Eigen::VectorXd>(p.num_steps + 1, p.q_nom.back()));
+      optimizer.set_initial_guess(state,
+                                  std::vector<Eigen::VectorXd>(p.num_steps + 1, p.q_nom.back()));
       break;
   }
-  return optimizer.solve(solution, stats);
+  return optimizer.solve(state, solution, stats);
 }
 
 }  // namespace cimpc::io
