@@ -17,6 +17,7 @@
 #include "cimpc/cimpc.hpp"
 #include "cimpc/contact/generalized_force.hpp"
 #include "cimpc/io/urdf.hpp"
+#include "test_utils/autodiff.hpp"
 #include "test_utils/models.hpp"
 #include "test_utils/random.hpp"
 
@@ -101,40 +102,9 @@ VectorXd contact_tau(const Model& model, const Environment& env, const VectorXd&
   return tau;
 }
 
-// AutoDiffScalar cannot add an empty derivative vector to a sized one
-// (docs/contact.md#autodiff-notes): every constant that meets a variable gets explicit zero
-// derivatives of size nd.
-void zero_derivatives(AD& x, int nd) { x.derivatives() = VectorXd::Zero(nd); }
-template <typename Derived>
-void zero_derivatives(Eigen::MatrixBase<Derived>& x, int nd) {
-  for (Eigen::Index i = 0; i < x.size(); ++i) zero_derivatives(x.coeffRef(i), nd);
-}
+using test::ad_environment;
 
-ContactParametersTpl<AD> ad_parameters(int nd) {
-  ContactParametersTpl<AD> p = test_contact().cast<AD>();
-  for (AD* x : {&p.stiffness, &p.dissipation_velocity, &p.smoothing, &p.friction_coefficient,
-                &p.stiction_velocity})
-    zero_derivatives(*x, nd);
-  return p;
-}
-
-EnvironmentTpl<AD> ad_environment(const Environment& env, int nd) {
-  EnvironmentTpl<AD> out = env.cast<AD>();
-  for (auto& h : out.half_spaces) {
-    zero_derivatives(h.n, nd);
-    zero_derivatives(h.h, nd);
-  }
-  for (auto& b : out.boxes) {
-    zero_derivatives(b.R_WO, nd);
-    zero_derivatives(b.p_WO, nd);
-    zero_derivatives(b.half_extents, nd);
-  }
-  for (auto& s : out.spheres) {
-    zero_derivatives(s.p_WO, nd);
-    zero_derivatives(s.radius, nd);
-  }
-  return out;
-}
+ContactParametersTpl<AD> ad_parameters(int nd) { return test::ad_parameters(test_contact(), nd); }
 
 struct Errors {
   double fd_q = 0, fd_v = 0, ad_q = 0, ad_v = 0, ad_tau = 0;
@@ -162,11 +132,7 @@ Errors compare(const Model& model, const Environment& env, const VectorXd& q, co
   err.fd_v = test::relative_error(Dv, Dv_fd);
 
   // AutoDiffScalar: tau_c(q ⊕ dq, v + dv) with 2 nv directions at zero
-  ModelTpl<AD> model_ad = model.cast<AD>();
-  for (auto& sphere : model_ad.contact_spheres) {
-    zero_derivatives(sphere.p_BC, 2 * nv);
-    zero_derivatives(sphere.radius, 2 * nv);
-  }
+  const ModelTpl<AD> model_ad = test::ad_model(model, 2 * nv);
   const EnvironmentTpl<AD> env_ad = ad_environment(env, 2 * nv);
   DataTpl<AD> data_ad(model_ad);
   VectorX<AD> dq(nv), v_ad(nv);

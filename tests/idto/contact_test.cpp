@@ -8,12 +8,12 @@
 #include <random>
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 
 #include "cimpc/idto/trajectory_optimizer.hpp"
 #include "cimpc/io/urdf.hpp"
 #include "idto/problems.hpp"
 #include "test_utils/achilles_problem.hpp"
+#include "test_utils/autodiff.hpp"
 
 using namespace cimpc;
 using Trajectory = std::vector<Eigen::VectorXd>;
@@ -293,21 +293,27 @@ TEST_CASE("Achilles standing: exact and finite-difference contact partials give 
 
 namespace {
 
-using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+using test::AD;
 
-idto::ProblemDefinitionTpl<AD> cast_problem(const idto::ProblemDefinition& p) {
+// Every constant of the problem with zero derivatives of nd directions (test_utils/autodiff.hpp).
+idto::ProblemDefinitionTpl<AD> ad_problem(const idto::ProblemDefinition& p, int nd) {
+  const auto constant = [nd](const Eigen::VectorXd& x) {
+    VectorX<AD> out = x.cast<AD>();
+    test::zero_derivatives(out, nd);
+    return out;
+  };
   idto::ProblemDefinitionTpl<AD> out;
   out.num_steps = p.num_steps;
-  out.time_step = AD(p.time_step);
-  out.q_init = p.q_init.cast<AD>();
-  out.v_init = p.v_init.cast<AD>();
-  for (const auto& q : p.q_nom) out.q_nom.push_back(q.cast<AD>());
-  for (const auto& v : p.v_nom) out.v_nom.push_back(v.cast<AD>());
-  out.Qq = p.Qq.cast<AD>();
-  out.Qv = p.Qv.cast<AD>();
-  out.R = p.R.cast<AD>();
-  out.Qf_q = p.Qf_q.cast<AD>();
-  out.Qf_v = p.Qf_v.cast<AD>();
+  out.time_step = AD(p.time_step, Eigen::VectorXd::Zero(nd));
+  out.q_init = constant(p.q_init);
+  out.v_init = constant(p.v_init);
+  for (const auto& q : p.q_nom) out.q_nom.push_back(constant(q));
+  for (const auto& v : p.v_nom) out.v_nom.push_back(constant(v));
+  out.Qq = constant(p.Qq);
+  out.Qv = constant(p.Qv);
+  out.R = constant(p.R);
+  out.Qf_q = constant(p.Qf_q);
+  out.Qf_v = constant(p.Qf_v);
   out.unactuated_dofs = p.unactuated_dofs;
   return out;
 }
@@ -326,17 +332,20 @@ void check_against_autodiff(const Model& model, const Environment& environment,
   opt.calc_gradient_and_hessian(q, g, H);
   opt.calc_residuals(q, r);
 
-  const ModelTpl<AD> model_ad = model.cast<AD>();
+  const ModelTpl<AD> model_ad = test::ad_model(model, n);
   idto::SolverParametersTpl<AD> params_ad;
-  params_ad.contact = params.contact.cast<AD>();
-  const idto::TrajectoryOptimizerTpl<AD> opt_ad(model_ad, environment.cast<AD>(), cast_problem(p),
-                                                params_ad);
+  params_ad.contact = test::ad_parameters(params.contact, n);
+  const idto::TrajectoryOptimizerTpl<AD> opt_ad(model_ad, test::ad_environment(environment, n),
+                                                ad_problem(p, n), params_ad);
   std::vector<VectorX<AD>> q_ad(N + 1);
   q_ad[0] = q[0].cast<AD>();
+  test::zero_derivatives(q_ad[0], n);
   for (int t = 1; t <= N; ++t) {
     VectorX<AD> d(nv);
     for (int i = 0; i < nv; ++i) d[i] = AD(0.0, n, (t - 1) * nv + i);
-    q_ad[t] = integrate(model_ad, VectorX<AD>(q[t].cast<AD>()), d);
+    VectorX<AD> q_t = q[t].cast<AD>();
+    test::zero_derivatives(q_t, n);
+    q_ad[t] = integrate(model_ad, q_t, d);
   }
   VectorX<AD> r_ad;
   opt_ad.calc_residuals(q_ad, r_ad);

@@ -25,7 +25,10 @@ Matrix3<Scalar> so3_left_jacobian_inverse(const Vector3<Scalar>& phi) {
   const Scalar theta2 = phi.squaredNorm();
   Scalar coef;
   if (theta2 < Scalar(1e-8)) {
-    coef = Scalar(1) / Scalar(12) + theta2 / Scalar(720);  // series of the expression below
+    // series of the expression below, 1/12 + th^2/720; summed in place so that an autodiff
+    // scalar never adds a constant's empty derivatives inside an expression
+    coef = theta2 / Scalar(720);
+    coef += Scalar(1.0 / 12.0);
   } else {
     const Scalar theta = sqrt(theta2);
     coef = Scalar(1) / theta2 - (Scalar(1) + cos(theta)) / (Scalar(2) * theta * sin(theta));
