@@ -167,6 +167,9 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
   CHECK(h.hlip.t_ssp == code.reference.hlip.hlip.t_ssp);
   CHECK(file.gait.t_ssp == code.gait.t_ssp);
   CHECK(file.conventions == code.conventions);
+  CHECK(file.estimator.enabled == code.estimator.enabled);
+  CHECK(file.estimator.measurement_std == code.estimator.measurement_std);
+  CHECK(file.estimator.acceleration_std == code.estimator.acceleration_std);
   CHECK(h.swing.apex_height == code.reference.hlip.swing.apex_height);
   CHECK(h.hip_bias == code.reference.hlip.hip_bias);
   CHECK(h.step_limits.ux_max == code.reference.hlip.step_limits.ux_max);
@@ -240,6 +243,8 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
       {"hlip:\n  lagged_phase: false\n", "walker.yaml:2: 'hlip.lagged_phase' is conventions.lagged_phase now"},
       {"conventions:\n  preset: faithful\n", "'conventions.preset'"},
       {"conventions:\n  arms: folded\n", "'conventions.arms'"},
+      {"estimator:\n  measurement_std: 0\n", "walker.yaml:2: 'estimator.measurement_std' must be in (0, 10], got 0"},
+      {"estimator:\n  acceleration_std: -5\n", "walker.yaml:2: 'estimator.acceleration_std' must be in (0, 1e+06], got -5"},
   };
   for (const auto& [text, message] : out_of_range) {
     INFO(text);

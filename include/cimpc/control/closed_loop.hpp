@@ -3,6 +3,7 @@
 // A walking run in closed loop: scenario -> controller -> simulator, with its metrics.
 
 #include <numbers>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -18,6 +19,7 @@
 #include "cimpc/control/scenario.hpp"
 #include "cimpc/control/similarity.hpp"
 #include "cimpc/control/state_estimate.hpp"
+#include "cimpc/control/state_estimator.hpp"
 #include "cimpc/control/walker_parameters.hpp"
 #include "cimpc/control/walking_controller.hpp"
 #include "cimpc/sim/make_simulator.hpp"
@@ -103,6 +105,8 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   internal::StateMeasurement measurement(scenario.state_noise_std, scenario.state_noise_on_quaternion,
                                          scenario.seed);
   const bool noise_reaches_mpc = scenario.state_noise_reach == StateNoiseReach::kWholeController;
+  std::optional<StateEstimator> estimator;
+  if (params.estimator.enabled) estimator.emplace(model, params.estimator, params.simulator.time_step);
   const Eigen::VectorXd q_start = simulator.q();
   const auto wall_start = std::chrono::steady_clock::now();
   double heading = 0.0;  // integrated commanded yaw
@@ -129,6 +133,11 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
       v_meas.setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     ctrl->set_measurement_time(measured_at);
+    // what the controller reads: the measurement, or the estimator's filtered state
+    if (estimator) estimator->update(q_meas, v_meas);
+    const bool estimated = estimator && estimator->initialized();
+    const Eigen::VectorXd& q_state = estimated ? estimator->q() : q_meas;
+    const Eigen::VectorXd& v_state = estimated ? estimator->v() : v_meas;
     const auto tic = std::chrono::steady_clock::now();
     // PD targets hold the current pose unless the controller sets them (buffers reused)
     target.q_ref = simulator.q();
@@ -137,9 +146,9 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
     // time of each replan: reference (+ MPC solve), what solve_ms_* in the summary report.
     // The controllers handle their own failures (they keep their last good plan); whatever
     // else escapes update() is a bug and leaves this function, it is not a fall.
-    const Eigen::VectorXd& q_initial = noise_reaches_mpc ? q_meas : simulator.q();
-    const Eigen::VectorXd& v_initial = noise_reaches_mpc ? v_meas : simulator.v();
-    if (ctrl->update(t, q_meas, v_meas, q_initial, v_initial, command, heading, target, tau_applied)) {
+    const Eigen::VectorXd& q_initial = noise_reaches_mpc ? q_state : simulator.q();
+    const Eigen::VectorXd& v_initial = noise_reaches_mpc ? v_state : simulator.v();
+    if (ctrl->update(t, q_state, v_state, q_initial, v_initial, command, heading, target, tau_applied)) {
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
       metrics.add_controller_time(ms);

@@ -12,6 +12,7 @@
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/idto/solver_parameters.hpp"
 #include "cimpc/control/joint_settings.hpp"
+#include "cimpc/control/state_estimator.hpp"
 #include "cimpc/multibody/biped_description.hpp"
 #include "cimpc/multibody/model.hpp"
 #include "cimpc/sim/simulator_interface.hpp"
@@ -125,6 +126,8 @@ struct WalkerParameters {
   double heading_gain = 1.0;
   double fall_height = 0.1;       ///< [m] the run is a fall when the torso origin goes below
   double log_period = 0.01;       ///< [s] between log rows
+  /// between the measurement and the controllers (docs/walker.md#state-estimator); off by default
+  StateEstimatorParameters estimator;
 
   static WalkerParameters paper_defaults() {
     WalkerParameters p;

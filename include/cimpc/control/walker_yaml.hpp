@@ -258,7 +258,8 @@ namespace cimpc::control {
 inline control::WalkerParameters read_walker_parameters(
     const io::YamlNode& root, control::WalkerParameters p = control::WalkerParameters::defaults()) {
   using namespace cimpc::control::internal::walker_yaml;
-  const YamlMap top = root.as_map({"reference_robot", "simulator", "pd", "mpc", "hlip", "conventions", "walker"});
+  const YamlMap top = root.as_map({"reference_robot", "simulator", "pd", "mpc", "hlip", "conventions", "walker",
+                                   "estimator"});
   if (auto n = top.find("reference_robot")) {
     const YamlMap r = n->as_map({"leg_length", "mass"});
     p.reference_robot.leg_length = ranged(r, "leg_length", p.reference_robot.leg_length, {0, 100});
@@ -301,6 +302,12 @@ inline control::WalkerParameters read_walker_parameters(
     p.heading_gain = ranged(w, "heading_gain", p.heading_gain, {0, 100});
     p.fall_height = ranged(w, "fall_height", p.fall_height, {0, 10});
     p.log_period = ranged(w, "log_period", p.log_period, {0, 10, true});
+  }
+  if (auto n = top.find("estimator")) {
+    const YamlMap e = n->as_map({"enabled", "measurement_std", "acceleration_std"});
+    p.estimator.enabled = e.get<bool>("enabled", p.estimator.enabled);
+    p.estimator.measurement_std = ranged(e, "measurement_std", p.estimator.measurement_std, {0, 10, true});
+    p.estimator.acceleration_std = ranged(e, "acceleration_std", p.estimator.acceleration_std, {0, 1e6, true});
   }
   return p;
 }
