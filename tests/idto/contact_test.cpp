@@ -32,6 +32,25 @@ Model box_with_spheres() {
   return model;
 }
 
+// Random weights and nominals (seeded) on the box of box_with_spheres just above the ground and
+// slightly tilted, so that some spheres penetrate and some hover, with a trajectory through it.
+test::RandomProblem tilted_box_problem(const Model& model, int N, unsigned seed) {
+  std::mt19937 rng(seed);
+  test::RandomProblem rp = test::random_problem(model, N, 0.05, rng, 0.05);
+  Eigen::VectorXd q_rest = neutral(model);
+  q_rest.segment<3>(4) << 0.0, 0.0, 0.115;
+  Eigen::VectorXd tilt = Eigen::VectorXd::Zero(6);
+  tilt.head<3>() << 0.05, -0.08, 0.3;
+  rp.problem.q_init = integrate(model, q_rest, tilt);
+  rp.q[0] = rp.problem.q_init;
+  for (int t = 1; t <= N; ++t) {
+    Eigen::VectorXd dq(6);
+    dq << 0.02 * t, -0.01 * t, 0.01, 0.01 * t, -0.02 * t, -0.004 * t;
+    rp.q[t] = integrate(model, rp.problem.q_init, dq);
+  }
+  return rp;
+}
+
 idto::SolverParameters stiff_contact() {
   idto::SolverParameters params;
   params.contact.stiffness = 2000;
@@ -62,21 +81,8 @@ TEST_CASE("contact partials, gradient and GN Hessian agree with finite differenc
   const Model model = box_with_spheres();
   REQUIRE(model.contact_spheres.size() == 4);
   const Environment ground = Environment::flat_ground();
-  std::mt19937 rng(17);
   const int N = 3;
-  test::RandomProblem rp = test::random_problem(model, N, 0.05, rng, 0.05);
-  // box just above the ground, slightly tilted: some spheres penetrate, some hover
-  Eigen::VectorXd q_rest = neutral(model);
-  q_rest.segment<3>(4) << 0.0, 0.0, 0.115;
-  Eigen::VectorXd tilt = Eigen::VectorXd::Zero(6);
-  tilt.head<3>() << 0.05, -0.08, 0.3;
-  rp.problem.q_init = integrate(model, q_rest, tilt);
-  rp.q[0] = rp.problem.q_init;
-  for (int t = 1; t <= N; ++t) {
-    Eigen::VectorXd dq = Eigen::VectorXd::Zero(6);
-    dq << 0.02 * t, -0.01 * t, 0.01, 0.01 * t, -0.02 * t, -0.004 * t;
-    rp.q[t] = integrate(model, rp.problem.q_init, dq);
-  }
+  const test::RandomProblem rp = tilted_box_problem(model, N, 17);
   idto::SolverParameters analytic_params = stiff_contact();
   idto::SolverParameters fd_params = stiff_contact();
   fd_params.derivatives = idto::DerivativeMethod::kCentralDifferences;
@@ -372,20 +378,7 @@ TEST_CASE("gradient and Gauss-Newton Hessian with contact equal AutoDiffScalar's
   idto::SolverParameters params = stiff_contact();
   SECTION("tilted box, some corners in contact") {
     const Model model = box_with_spheres();
-    std::mt19937 rng(29);
-    const int N = 3;
-    test::RandomProblem rp = test::random_problem(model, N, 0.05, rng, 0.05);
-    Eigen::VectorXd q_rest = neutral(model);
-    q_rest.segment<3>(4) << 0.0, 0.0, 0.115;
-    Eigen::VectorXd tilt = Eigen::VectorXd::Zero(6);
-    tilt.head<3>() << 0.05, -0.08, 0.3;
-    rp.problem.q_init = integrate(model, q_rest, tilt);
-    rp.q[0] = rp.problem.q_init;
-    for (int t = 1; t <= N; ++t) {
-      Eigen::VectorXd dq(6);
-      dq << 0.02 * t, -0.01 * t, 0.01, 0.01 * t, -0.02 * t, -0.004 * t;
-      rp.q[t] = integrate(model, rp.problem.q_init, dq);
-    }
+    const test::RandomProblem rp = tilted_box_problem(model, 3, 29);
     check_against_autodiff(model, Environment::flat_ground(), rp.problem, params, rp.q);
   }
   SECTION("Achilles standing, feet in contact") {

@@ -34,7 +34,7 @@ struct StateEstimatorParameters {
 class StateEstimator {
  public:
   StateEstimator(const Model& model, const StateEstimatorParameters& params, double dt)
-      : model_(model), params_(params), dt_(dt) {
+      : model_(model), dt_(dt) {
     CIMPC_CHECK_AS(ConfigError, std::isfinite(dt) && dt > 0.0,
                    "StateEstimator: dt = " << dt << ", must be > 0 and finite");
     CIMPC_CHECK_AS(ConfigError, std::isfinite(params.measurement_std) && params.measurement_std > 0.0,
@@ -42,6 +42,11 @@ class StateEstimator {
     CIMPC_CHECK_AS(ConfigError,
                    std::isfinite(params.acceleration_std) && params.acceleration_std > 0.0,
                    "StateEstimator: acceleration_std = " << params.acceleration_std << ", must be > 0");
+    // the constant-velocity model over one step and its process noise (white acceleration)
+    F_ << 1.0, dt, 0.0, 1.0;
+    Q_ << 0.25 * dt * dt * dt * dt, 0.5 * dt * dt * dt, 0.5 * dt * dt * dt, dt * dt;
+    Q_ *= params.acceleration_std * params.acceleration_std;
+    R_ = params.measurement_std * params.measurement_std * Eigen::Matrix2d::Identity();
     q_ = neutral(model);
     v_ = Eigen::VectorXd::Zero(model.nv);
     dq_ = v_;
@@ -55,13 +60,12 @@ class StateEstimator {
   void update(const Eigen::VectorXd& q_meas, const Eigen::VectorXd& v_meas) {
     const bool finite = all_finite(q_meas) && all_finite(v_meas);
     if (!finite) ++rejected_;
-    const double r = params_.measurement_std * params_.measurement_std;
     if (!initialized_) {
       if (!finite) return;
       q_ = q_meas;
       normalize(model_, q_);
       v_ = v_meas;
-      P_ = r * Eigen::Matrix2d::Identity();
+      P_ = R_;
       initialized_ = true;
       return;
     }
@@ -69,15 +73,10 @@ class StateEstimator {
     dq_ = dt_ * v_;
     integrate(model_, q_, dq_, q_next_);
     q_.swap(q_next_);
-    Eigen::Matrix2d F;
-    F << 1.0, dt_, 0.0, 1.0;
-    const double s2 = params_.acceleration_std * params_.acceleration_std;
-    Eigen::Matrix2d Q;
-    Q << 0.25 * dt_ * dt_ * dt_ * dt_, 0.5 * dt_ * dt_ * dt_, 0.5 * dt_ * dt_ * dt_, dt_ * dt_;
-    P_ = F * P_ * F.transpose() + s2 * Q;
+    P_ = F_ * P_ * F_.transpose() + Q_;
     if (!finite) return;
     // correct: K = P (P + R)^-1, x += K (z - x), P = (I - K) P
-    const Eigen::Matrix2d K = P_ * (P_ + r * Eigen::Matrix2d::Identity()).inverse();
+    const Eigen::Matrix2d K = P_ * (P_ + R_).inverse();
     difference(model_, q_, q_meas, r_q_);  // position innovation in the tangent space at q̂
     r_v_ = v_meas - v_;
     dq_ = K(0, 0) * r_q_ + K(0, 1) * r_v_;
@@ -98,8 +97,8 @@ class StateEstimator {
 
  private:
   const Model& model_;
-  StateEstimatorParameters params_;
   double dt_;
+  Eigen::Matrix2d F_, Q_, R_;  // transition, process and measurement covariances
   bool initialized_ = false;
   int rejected_ = 0;
   Eigen::VectorXd q_, v_, dq_, r_q_, r_v_, q_next_;

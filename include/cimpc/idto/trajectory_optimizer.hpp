@@ -299,6 +299,8 @@ class TrajectoryOptimizerTpl {
 
   void check_trajectory(const Trajectory& q, const char* name) const;
   void check_state(const State& state) const;
+  // a scratch state with the values (and the partials) at q: what the diagnostics read
+  State evaluate(const Trajectory& q, bool with_partials) const;
   void allocate(Workspace& ws) const;
   void allocate_values(Values& values) const;
   // v_t from q_{t-1}, q_t (t >= 1) and the rotation Jacobians

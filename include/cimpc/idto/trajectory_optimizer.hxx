@@ -961,23 +961,27 @@ void TrajectoryOptimizerTpl<Scalar>::fill_solution(const State& state, Solution&
 // ---------------------------------------------------------------- evaluation API
 
 template <typename Scalar>
-Scalar TrajectoryOptimizerTpl<Scalar>::calc_cost(const Trajectory& q) const {
+typename TrajectoryOptimizerTpl<Scalar>::State TrajectoryOptimizerTpl<Scalar>::evaluate(
+    const Trajectory& q, bool with_partials) const {
   check_trajectory(q, "q");
   State scratch = make_state();
   Workspace& ws = scratch.workspace_;
   calc_values(ws, q, ws.values);
-  return ws.values.cost;
+  if (with_partials) calc_partials(ws, q, ws.values);
+  return scratch;
+}
+
+template <typename Scalar>
+Scalar TrajectoryOptimizerTpl<Scalar>::calc_cost(const Trajectory& q) const {
+  return evaluate(q, false).workspace_.values.cost;
 }
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_gradient_and_hessian(const Trajectory& q,
                                                                VectorX<Scalar>& g,
                                                                Hessian& H) const {
-  check_trajectory(q, "q");
-  State scratch = make_state();
+  State scratch = evaluate(q, true);
   Workspace& ws = scratch.workspace_;
-  calc_values(ws, q, ws.values);
-  calc_partials(ws, q, ws.values);
   assemble(ws, ws.values);
   g = ws.g;
   H = ws.H;
@@ -987,11 +991,8 @@ template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX<Scalar>& r) const {
   // sqrt(2 dt Q) blocks for t = 0..N-1, then the terminal ones
   using std::sqrt;
-  check_trajectory(q, "q");
-  State scratch = make_state();
-  Workspace& ws = scratch.workspace_;
-  calc_values(ws, q, ws.values);
-  const Values& values = ws.values;
+  const State scratch = evaluate(q, false);
+  const Values& values = scratch.workspace_.values;
   const Problem& p = problem_;
   r.resize(num_residuals());
   int row = 0;
@@ -1014,11 +1015,8 @@ void TrajectoryOptimizerTpl<Scalar>::calc_tau_partials(const Trajectory& q, Traj
                                                        std::vector<MatrixX<Scalar>>& T_plus,
                                                        std::vector<MatrixX<Scalar>>& T_zero,
                                                        std::vector<MatrixX<Scalar>>& T_minus) const {
-  check_trajectory(q, "q");
-  State scratch = make_state();
-  Workspace& ws = scratch.workspace_;
-  calc_values(ws, q, ws.values);
-  calc_partials(ws, q, ws.values);
+  const State scratch = evaluate(q, true);
+  const Workspace& ws = scratch.workspace_;
   tau = ws.values.tau;
   T_plus = ws.T_plus;
   T_zero = ws.T_zero;
@@ -1028,11 +1026,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_tau_partials(const Trajectory& q, Traj
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_constraints(const Trajectory& q,
                                                       VectorX<Scalar>& h) const {
-  check_trajectory(q, "q");
-  State scratch = make_state();
-  Workspace& ws = scratch.workspace_;
-  calc_values(ws, q, ws.values);
-  h = ws.values.h;
+  h = evaluate(q, false).workspace_.values.h;
 }
 
 }  // namespace cimpc::idto
