@@ -16,8 +16,6 @@
 #include <CLI/CLI.hpp>
 
 #include "cimpc/control/walk_report.hpp"
-#include "cimpc/io/biped_yaml.hpp"
-#include "cimpc/io/urdf.hpp"
 #include "cimpc/control/walk_output.hpp"
 #include "cimpc/control/walker_yaml.hpp"
 #include "cimpc/control/closed_loop.hpp"
@@ -66,17 +64,7 @@ int main(int argc, char** argv) {
       throw cimpc::ConfigError("--duration must be in (0, 3600] s, got " + number(*duration));
     if (push_time && !(*push_time >= 0 && std::isfinite(*push_time)))
       throw cimpc::ConfigError("--push-time must be a finite time >= 0 s, got " + number(*push_time));
-    const cimpc::BipedDescription description = cimpc::io::load_biped_description(robot);
-    if (urdf.empty()) urdf = description.urdf;
-    if (urdf.empty()) throw cimpc::ConfigError(robot + ": names no urdf; pass --urdf");
-    const cimpc::control::Biped biped = [&] {
-      cimpc::Model loaded = cimpc::io::load_urdf(urdf);
-      try {
-        return cimpc::control::make_biped(std::move(loaded), description);
-      } catch (const cimpc::ConfigError& e) {
-        throw cimpc::ConfigError(urdf + " does not match " + robot + ": " + e.what());
-      }
-    }();
+    const cimpc::control::Biped biped = cimpc::control::load_biped(robot, urdf);
     const cimpc::Model& model = biped.model;
     cimpc::control::Scenario scenario = cimpc::control::make_scenario(scenario_name, seed);
     if (duration) scenario.duration = *duration;

@@ -84,40 +84,57 @@ inline void write_walk_summary_json(const std::string& path, const std::string& 
   io::write_file_atomically(path, walk_summary_json(scenario, controller, s).dump(2) + "\n");
 }
 
-/// CSV log with a named header row: time, q, v, tau (applied), commands and the commanded
+/// The columns of the walk log, in order: time, q, v, tau (applied), commands and the commanded
 /// heading, contact force per sphere (world x, y, z), normal force per sphere and the
-/// controller time. Written through a temporary file and a rename, so a failed write (a full
-/// disk) leaves no truncated log; throws Error naming the path.
-inline void write_walk_log_csv(const std::string& path, const Model& model, const control::RunResult& run) {
-  std::ostringstream out;
-  out.precision(9);
-  out << "t";
+/// controller time. The floating base's coordinates are base_qw..base_z and base_wx..base_vz,
+/// whatever its joint's name. log.csv's header and the Python module's log table.
+inline std::vector<std::string> walk_log_columns(const Model& model, const control::RunResult& run) {
   std::vector<std::string> q_names = io::coordinate_names(model, true), v_names = io::coordinate_names(model, false);
-  // the floating base's coordinates are base_qw..base_z and base_wx..base_vz, whatever its joint's name
   if (model.nbodies > 1 && model.joint_type[1] == JointType::kFree) {
     const std::size_t prefix = model.joint_names[1].size() + 1;
     for (int i = 0; i < 7; ++i) q_names[static_cast<std::size_t>(i)] = "base_" + q_names[static_cast<std::size_t>(i)].substr(prefix);
     for (int i = 0; i < 6; ++i) v_names[static_cast<std::size_t>(i)] = "base_" + v_names[static_cast<std::size_t>(i)].substr(prefix);
   }
-  for (const auto& n : q_names) out << ',' << io::csv_field("q_" + n);
-  for (const auto& n : v_names) out << ',' << io::csv_field("v_" + n);
-  for (const auto& n : v_names) out << ',' << io::csv_field("tau_" + n);
-  out << ",cmd_vx,cmd_vy,cmd_wz,cmd_z0,heading";
+  std::vector<std::string> columns{"t"};
+  for (const auto& n : q_names) columns.push_back("q_" + n);
+  for (const auto& n : v_names) columns.push_back("v_" + n);
+  for (const auto& n : v_names) columns.push_back("tau_" + n);
+  for (const char* c : {"cmd_vx", "cmd_vy", "cmd_wz", "cmd_z0", "heading"}) columns.emplace_back(c);
   for (const auto& name : run.sphere_names)
-    for (const char* axis : {"_x", "_y", "_z"}) out << ',' << io::csv_field("f_" + name + axis);
-  for (const auto& name : run.sphere_names) out << ',' << io::csv_field("fn_" + name);
-  out << ",controller_ms\n";
+    for (const char* axis : {"_x", "_y", "_z"}) columns.push_back("f_" + name + axis);
+  for (const auto& name : run.sphere_names) columns.push_back("fn_" + name);
+  columns.emplace_back("controller_ms");
+  return columns;
+}
+
+/// One log row as the values of walk_log_columns, appended to `out`.
+inline void append_walk_log_values(const LogRow& row, std::vector<double>& out) {
+  out.push_back(row.t);
+  out.insert(out.end(), row.q.data(), row.q.data() + row.q.size());
+  out.insert(out.end(), row.v.data(), row.v.data() + row.v.size());
+  out.insert(out.end(), row.tau.data(), row.tau.data() + row.tau.size());
+  for (double x : {row.command.vx, row.command.vy, row.command.wz, row.command.z0, row.heading}) out.push_back(x);
+  for (const auto& f : row.contact_force_W)
+    for (int k = 0; k < 3; ++k) out.push_back(f[k]);
+  for (std::size_t s = 0; s < row.contact_force_W.size(); ++s)
+    out.push_back(s < row.contact_normal_force.size() ? row.contact_normal_force[s] : 0.0);
+  out.push_back(row.controller_ms);
+}
+
+/// CSV log of walk_log_columns, nine significant digits. Written through a temporary file and a
+/// rename, so a failed write (a full disk) leaves no truncated log; throws Error naming the path.
+inline void write_walk_log_csv(const std::string& path, const Model& model, const control::RunResult& run) {
+  std::ostringstream out;
+  out.precision(9);
+  const std::vector<std::string> columns = walk_log_columns(model, run);
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << io::csv_field(columns[c]);
+  out << '\n';
+  std::vector<double> values;
   for (const auto& row : run.log) {
-    out << row.t;
-    for (int i = 0; i < row.q.size(); ++i) out << ',' << row.q[i];
-    for (int i = 0; i < row.v.size(); ++i) out << ',' << row.v[i];
-    for (int i = 0; i < row.tau.size(); ++i) out << ',' << row.tau[i];
-    out << ',' << row.command.vx << ',' << row.command.vy << ',' << row.command.wz << ',' << row.command.z0
-        << ',' << row.heading;
-    for (const auto& f : row.contact_force_W) out << ',' << f.x() << ',' << f.y() << ',' << f.z();
-    for (std::size_t s = 0; s < row.contact_force_W.size(); ++s)
-      out << ',' << (s < row.contact_normal_force.size() ? row.contact_normal_force[s] : 0.0);
-    out << ',' << row.controller_ms << '\n';
+    values.clear();
+    append_walk_log_values(row, values);
+    for (std::size_t c = 0; c < values.size(); ++c) out << (c ? "," : "") << values[c];
+    out << '\n';
   }
   io::write_file_atomically(path, out.str());
 }

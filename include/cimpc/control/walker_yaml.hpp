@@ -9,8 +9,11 @@
 
 #include <Eigen/Core>
 
+#include "cimpc/io/biped_yaml.hpp"
 #include "cimpc/io/trajopt_yaml.hpp"
+#include "cimpc/io/urdf.hpp"
 #include "cimpc/io/yaml.hpp"
+#include "cimpc/control/biped.hpp"
 #include "cimpc/control/walker_parameters.hpp"
 
 /// A walker's settings file (docs/walker.md#settings-files: the example biped's walker.yaml holds
@@ -322,6 +325,21 @@ inline control::WalkerParameters load_walker_parameters(const std::vector<std::s
   control::WalkerParameters p = control::WalkerParameters::defaults();
   for (const std::string& path : paths) p = read_walker_parameters(io::load_yaml_file(path), p);
   return p;
+}
+
+/// A biped from its description file (docs/walker.md#robot-description) and its URDF: `urdf`,
+/// or the description's own when empty. Throws ConfigError when the description names no URDF
+/// or the URDF does not match it (the message names both files).
+inline Biped load_biped(const std::string& description_path, std::string urdf = {}) {
+  BipedDescription description = io::load_biped_description(description_path);
+  if (urdf.empty()) urdf = description.urdf;
+  if (urdf.empty()) throw ConfigError(description_path + ": names no urdf; pass --urdf");
+  Model loaded = io::load_urdf(urdf);
+  try {
+    return make_biped(std::move(loaded), std::move(description));
+  } catch (const ConfigError& e) {
+    throw ConfigError(urdf + " does not match " + description_path + ": " + e.what());
+  }
 }
 
 }  // namespace cimpc::control
