@@ -35,6 +35,7 @@ option(CIMPC_UNITY_BUILD_TESTS
   "Compile each test module as one translation unit (its files share their template instances)" ON)
 option(CIMPC_INSTALL "Generate the install rules" ON)
 option(CIMPC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs Clang; scripts/fuzz.sh)" OFF)
+# CIMPC_BUILD_PYTHON (the Python module, bindings/python): decided after the dependencies below
 
 if(cimpc_is_top_level)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -92,6 +93,51 @@ elseif(CIMPC_WITH_MUJOCO)
   # Without MuJoCo there is no cimpc::mujoco, --simulator mujoco says so, and the tests that
   # need it show as skipped (*_optional).
   find_package(MuJoCo)
+endif()
+
+# The Python module needs pybind11, the Python headers and NumPy (Debian: pybind11-dev,
+# python3-dev, python3-numpy). Unset, CIMPC_BUILD_PYTHON is ON when all three are found; ON
+# makes them required. The interpreter is FindPython's (choose one with -DPython_EXECUTABLE=).
+set(cimpc_python_found OFF)
+if(cimpc_is_top_level AND CIMPC_WITH_IO AND (NOT DEFINED CIMPC_BUILD_PYTHON OR CIMPC_BUILD_PYTHON))
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+    execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy"
+                    RESULT_VARIABLE cimpc_numpy_status OUTPUT_QUIET ERROR_QUIET)
+    if(pybind11_FOUND AND cimpc_numpy_status EQUAL 0)
+      set(cimpc_python_found ON)
+    endif()
+  endif()
+  if(NOT cimpc_python_found)
+    string(CONCAT cimpc_python_missing "Python '${Python_EXECUTABLE}' with headers: ${Python_FOUND}, "
+           "pybind11: ${pybind11_FOUND}, numpy import status: ${cimpc_numpy_status}")
+  endif()
+endif()
+if(NOT DEFINED CIMPC_BUILD_PYTHON AND NOT cimpc_python_found AND cimpc_is_top_level)
+  message(STATUS "cimpc: no Python module (${cimpc_python_missing})")
+endif()
+option(CIMPC_BUILD_PYTHON "Build the Python module (pybind11; docs/python.md)" ${cimpc_python_found})
+if(CIMPC_BUILD_PYTHON AND NOT cimpc_python_found)
+  if(NOT CIMPC_WITH_IO)
+    message(FATAL_ERROR "CIMPC_BUILD_PYTHON=ON needs CIMPC_WITH_IO=ON")
+  endif()
+  message(FATAL_ERROR "CIMPC_BUILD_PYTHON=ON, but ${cimpc_python_missing} "
+                      "(Debian: apt-get install pybind11-dev python3-dev python3-numpy)")
+endif()
+if(CIMPC_BUILD_PYTHON)
+  # Where `cmake --install` puts the package: the interpreter's site-packages when it lies under
+  # the install prefix (Debian: lib/python3.11/dist-packages under /usr/local), else the
+  # prefix's lib/pythonX.Y/site-packages (then add it to PYTHONPATH).
+  execute_process(COMMAND "${Python_EXECUTABLE}" -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE cimpc_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(cimpc_default_pythondir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages")
+  string(FIND "${cimpc_platlib}" "${CMAKE_INSTALL_PREFIX}/" cimpc_platlib_at)
+  if(cimpc_platlib_at EQUAL 0)
+    file(RELATIVE_PATH cimpc_default_pythondir "${CMAKE_INSTALL_PREFIX}" "${cimpc_platlib}")
+  endif()
+  set(CIMPC_INSTALL_PYTHONDIR "${cimpc_default_pythondir}"
+      CACHE STRING "Where the cimpc Python package is installed, relative to the prefix")
 endif()
 
 # ---------------------------------------------------------------------------------------------
@@ -178,6 +224,9 @@ if(CIMPC_BUILD_TESTS OR CIMPC_BUILD_BENCHMARKS OR CIMPC_BUILD_EXAMPLES)
   endfunction()
 endif()
 
+if(CIMPC_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
 if(CIMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -4,11 +4,14 @@
 set -euo pipefail
 
 # clang: the sanitizer build of scripts/test.sh (it compiles the tests in half GCC's time) and
-# the libFuzzer targets of scripts/fuzz.sh; python3 (standard library only): the references check
+# the libFuzzer targets of scripts/fuzz.sh; python3: the references check; pybind11-dev,
+# python3-dev, python3-numpy: the Python module (bindings/python), python3-pytest and
+# python3-pandas its tests (WalkResult.to_dataframe)
 required=(
   build-essential clang cmake ninja-build pkg-config python3
   libeigen3-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libsuitesparse-dev
   libmujoco-dev catch2 libbenchmark-dev libcli11-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas
 )
 # Optional: a check -> package. Used by the run report (node, npm: its page bundle), its browser
 # test (chromium), the static figures (Debian's python3 with matplotlib) and the tuning program

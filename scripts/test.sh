@@ -38,6 +38,9 @@ if [[ "$sanitize" == 1 ]]; then
     # would only cost build time (the CI budget is 45 minutes on 2 cores).
     -DCIMPC_BUILD_BENCHMARKS=OFF
     -DCIMPC_BUILD_EXAMPLES=OFF
+    # a Python extension under ASan needs the runtime preloaded into the interpreter; the main
+    # job tests the module
+    -DCIMPC_BUILD_PYTHON=OFF
   )
   # plots tests only Python (tools/plots), which the main job runs: nothing to sanitize
   ctest_args=(-E '^plots$')
@@ -54,6 +57,9 @@ else
     -DCIMPC_SANITIZE=OFF
     -DCIMPC_TEST_PACKAGING=ON
     -DCIMPC_BUILD_EXAMPLES=ON
+    # the Python module, for Debian's interpreter (where setup.sh installs NumPy and pytest)
+    -DCIMPC_BUILD_PYTHON=ON
+    -DPython_EXECUTABLE=/usr/bin/python3
   )
 fi
 

@@ -134,6 +134,8 @@ if(CIMPC_TEST_PACKAGING)
       "-DCIMPC_CONFIG=$<CONFIG>"
       "-DCIMPC_COMPONENTS=${cimpc_packaging_components}"
       "-DCIMPC_PKG_CONFIG=${CIMPC_PKG_CONFIG_EXECUTABLE}"
+      "-DCIMPC_PYTHON_EXECUTABLE=$<$<BOOL:${CIMPC_BUILD_PYTHON}>:${Python_EXECUTABLE}>"
+      "-DCIMPC_PYTHON_INSTALLDIR=${CIMPC_INSTALL_PYTHONDIR}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/packaging/run_packaging_test.cmake")
   set_tests_properties(packaging PROPERTIES TIMEOUT ${cimpc_test_timeout})
 endif()
@@ -162,4 +164,31 @@ if(Python3_Interpreter_FOUND)
 else()
   # no silent pass: without an interpreter the check fails and says why
   add_test(NAME references COMMAND sh -c "echo 'references: python3 is needed (scripts/setup.sh installs it)'; exit 1")
+endif()
+
+# The Python module (bindings/python, docs/python.md): pytest runs tests/python against the
+# C++ results of cimpc_python_reference, and the examples of examples/python in quick mode.
+if(CIMPC_BUILD_PYTHON)
+  add_executable(cimpc_python_reference python/reference.cpp)
+  target_link_libraries(cimpc_python_reference PRIVATE cimpc::cimpc cimpc::io)
+  cimpc_set_warnings(cimpc_python_reference)
+  set(cimpc_python_env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "CIMPC_PYTHON_REFERENCE=$<TARGET_FILE:cimpc_python_reference>"
+    "CIMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "CIMPC_ACHILLES_WALK=$<$<TARGET_EXISTS:achilles_walk>:$<TARGET_FILE:achilles_walk>>"
+    "CIMPC_EXPERIMENTS=$<$<TARGET_EXISTS:cimpc-experiments>:$<TARGET_FILE:cimpc-experiments>>"
+    # one BLAS thread: the tests time nothing, and two cores are shared with the other tests
+    "OPENBLAS_NUM_THREADS=1")
+  add_test(NAME python
+           COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python")
+  set_tests_properties(python PROPERTIES ENVIRONMENT "${cimpc_python_env}" TIMEOUT ${cimpc_test_timeout})
+  file(GLOB cimpc_python_examples CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/examples/python/*.py")
+  foreach(example IN LISTS cimpc_python_examples)
+    get_filename_component(name "${example}" NAME_WE)
+    add_test(NAME python_example_${name}
+             COMMAND "${Python_EXECUTABLE}" "${example}" --quick --out "${CMAKE_CURRENT_BINARY_DIR}/python_examples/${name}")
+    set_tests_properties(python_example_${name} PROPERTIES ENVIRONMENT "${cimpc_python_env};MPLBACKEND=Agg"
+                         TIMEOUT ${cimpc_test_timeout})
+  endforeach()
 endif()

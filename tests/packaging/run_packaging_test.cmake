@@ -81,4 +81,22 @@ else()
   message(STATUS "packaging: pkg-config not found, cimpc.pc not checked")
 endif()
 
+# 4. The Python package, when this build has it: imported from the installed site-packages only
+#    (python3 -I ignores PYTHONPATH and the user's site), its model data included.
+if(NOT "${CIMPC_PYTHON_EXECUTABLE}" STREQUAL "")
+  set(site "${prefix}/${CIMPC_PYTHON_INSTALLDIR}")
+  if(IS_ABSOLUTE "${CIMPC_PYTHON_INSTALLDIR}")
+    message(STATUS "packaging: CIMPC_INSTALL_PYTHONDIR is absolute; the Python package is not checked")
+  else()
+    run_step("import the installed Python package from ${site}"
+      "${CIMPC_PYTHON_EXECUTABLE}" -I -c
+      "import sys; sys.path.insert(0, sys.argv[1]); import cimpc, numpy as np; \
+assert cimpc.__file__.startswith(sys.argv[1]), cimpc.__file__; \
+m = cimpc.load_urdf(cimpc.ACHILLES_URDF); d = cimpc.Data(m); \
+tau = cimpc.rnea(m, d, cimpc.neutral(m), np.zeros(m.nv), np.zeros(m.nv)); \
+assert tau.shape == (m.nv,) and abs(tau[5]) > 1; print('packaging: import cimpc', cimpc.__version__, 'from', cimpc.__file__)"
+      "${site}")
+  endif()
+endif()
+
 message(STATUS "packaging: all downstream builds passed")
