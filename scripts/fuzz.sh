@@ -36,7 +36,7 @@ if ! command -v clang++ >/dev/null; then
 fi
 CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCIMPC_BUILD_FUZZERS=ON \
   -DCIMPC_BUILD_TESTS=OFF -DCIMPC_BUILD_BENCHMARKS=OFF -DCIMPC_BUILD_EXAMPLES=OFF -DCIMPC_WITH_MUJOCO=OFF \
-  -DCIMPC_WITH_SUITESPARSE=OFF >/dev/null
+  -DCIMPC_WITH_SUITESPARSE=OFF -DCIMPC_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$build" -j "${CIMPC_JOBS:-2}" --target "${targets[@]/#/cimpc_fuzz_}"
 
 seeds() {  # the examples each reader is meant for
