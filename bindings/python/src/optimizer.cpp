@@ -116,7 +116,7 @@ void bind_optimizer(py::module_& m) {
       .def("num_shapes", &Environment::num_shapes)
       .def("validate", &Environment::validate, "Raises ConfigError naming the first bad item.");
   m.def("load_environment", &io::load_environment_file, "path"_a,
-        "Environment from a YAML file (docs/trajopt.md#environment); YamlError names file, line and key.");
+        "Environment from a YAML file (docs/trajopt.md#environment-ioenvironment_yamlhpp); YamlError names file, line and key.");
 
   // ---- settings ----
   py::class_<ContactParameters>(m, "ContactParameters", "Compliant contact of the optimizer (docs/contact.md).")
