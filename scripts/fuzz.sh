@@ -6,11 +6,13 @@
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]      TARGET: urdf yaml walker trajopt environment biped
 #   bash scripts/fuzz.sh --runs N [TARGET...]       N executions per target instead (a campaign)
 #
-# Exits non-zero on a crash, a hang (-timeout=10 s), a leak or a sanitizer report; libFuzzer
+# Exits non-zero on a crash, a hang (-timeout, 10 s), a leak or a sanitizer report; libFuzzer
 # then leaves the input as build-fuzz/findings/<target>/crash-* (or timeout-*, leak-*).
 # Runs of every target give a line "fuzz: TARGET: N executions in S s, ...". CI runs 10 s each.
 # CIMPC_FUZZ_MAX_LEN (default 65536) bounds an input's size in bytes: a YAML parse under ASan
 # costs about 2 ms at 6 kB, so a long campaign of a YAML target runs with a smaller bound.
+# CIMPC_FUZZ_TIMEOUT (default 10) is libFuzzer's -timeout in wall-clock seconds per input: a
+# campaign at nice 19 beside builds can be starved that long by an input that takes 6 ms.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 runs=0
@@ -60,7 +62,7 @@ for t in "${targets[@]}"; do
   log="$build/fuzz_$t.log"
   # -rss_limit_mb: the readers' limits keep memory small; 2 GB means a limit is missing
   start=$SECONDS
-  if "$build/tests/fuzz/cimpc_fuzz_$t" -max_total_time="$seconds" -runs="$((runs > 0 ? runs : -1))" -timeout=10 -rss_limit_mb=2048 \
+  if "$build/tests/fuzz/cimpc_fuzz_$t" -max_total_time="$seconds" -runs="$((runs > 0 ? runs : -1))" -timeout="${CIMPC_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
       -max_len="${CIMPC_FUZZ_MAX_LEN:-65536}" -dict="$(dict "$t")" -artifact_prefix="$findings/" -print_final_stats=1 \
       "$corpus" >"$log" 2>&1; then
     execs=$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
