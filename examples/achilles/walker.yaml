@@ -82,6 +82,12 @@ mpc:                        # the CI-MPC (IDTO; paper Tables I, III; docs/method
       dissipation_velocity: 0.1  # [m/s]
       friction_coefficient: 0.5
       stiction_velocity: 0.5     # [m/s]
+  foothold_patches:         # the ground under a resting foot the MPC's model lacks (docs/walker.md#foothold-patches)
+    enabled: false
+    min_height: 0.005       # [m] every sphere of the foot above the known ground by more than this
+    max_height: 0.1         # [m] its lowest sphere at most this high
+    max_speed: 0.3          # [m/s] every sphere slower than this
+    half_size: 0.03         # [m] half side of the patch under each sphere
 
 hlip:                       # reduced-order model and reference generator (HLIP block)
   t_ssp: 0.35               # [s] single-support duration (T_DSP = 0)

@@ -397,3 +397,31 @@ TEST_CASE("gradient and Gauss-Newton Hessian with contact equal AutoDiffScalar's
     check_against_autodiff(model, Environment::flat_ground(), p, params, q);
   }
 }
+
+TEST_CASE("set_environment: the same as an optimizer built with that environment; counts fixed",
+          "[idto][contact][achilles]") {
+  const Model model = io::load_urdf(test::achilles_urdf_path());
+  const idto::ProblemDefinition p = achilles_standing(model, 10, 0.05);
+  idto::SolverParameters params;
+  params.contact.smoothing = 0.005;
+  Environment a = Environment::flat_ground();
+  Box patch;
+  patch.half_extents = Eigen::Vector3d(0.2, 0.2, 0.025);
+  patch.p_WO = Eigen::Vector3d(0, 0, -1000);
+  a.boxes.push_back(patch);
+  Environment b = a;
+  b.boxes[0].p_WO = Eigen::Vector3d(0, 0, 0.01 - 0.025);  // a 1 cm step under both feet
+  idto::TrajectoryOptimizer moved(model, a, p, params);
+  const idto::TrajectoryOptimizer built(model, b, p, params);
+  const std::vector<Eigen::VectorXd> q(11, p.q_init);
+  const double cost_a = moved.calc_cost(q);
+  moved.set_environment(b);
+  CHECK(moved.calc_cost(q) == built.calc_cost(q));  // bit for bit
+  CHECK(moved.calc_cost(q) != cost_a);
+  Environment fewer = Environment::flat_ground();
+  CHECK_THROWS_WITH(moved.set_environment(fewer),
+                    "set_environment: the environment must keep its shape counts (1 half-spaces, 1 boxes, 0 spheres), "
+                    "got 1, 0, 0");
+  b.boxes[0].half_extents.x() = -1;
+  CHECK_THROWS_AS(moved.set_environment(b), ConfigError);
+}

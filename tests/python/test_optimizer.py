@@ -67,6 +67,20 @@ def test_environment_from_python_and_contact_forces():
     assert solution.contact_forces[:, :, 2].max() > 0  # the ground pushes up somewhere
 
 
+def test_set_environment_equals_an_optimizer_built_with_it():
+    config = cimpc.load_trajopt(HOPPER)
+    low = cimpc.Environment(half_spaces=[cimpc.HalfSpace(n=[0, 0, 1], h=0.0)])
+    high = cimpc.Environment(half_spaces=[cimpc.HalfSpace(n=[0, 0, 1], h=1.0)])  # over the foot
+    moved = cimpc.TrajectoryOptimizer(config.model, config.problem, config.solver, low)
+    built = cimpc.TrajectoryOptimizer(config.model, config.problem, config.solver, high)
+    q = [config.problem.q_init] * (config.problem.num_steps + 1)
+    before = moved.calc_cost(q)
+    moved.set_environment(high)
+    assert moved.calc_cost(q) == built.calc_cost(q) != before
+    with pytest.raises(cimpc.ConfigError, match="shape counts"):
+        moved.set_environment(cimpc.Environment())
+
+
 def test_warm_start_continues_where_the_last_solve_stopped():
     config = cimpc.load_trajopt(PENDULUM)
     config.solver.max_iterations = 5

@@ -278,6 +278,9 @@ void bind_optimizer(py::module_& m) {
            "q_init"_a, "v_init"_a, "MPC: replaces q_init (nq,) and v_init (nv,).")
       .def("set_nominal", &TrajectoryOptimizer::set_nominal, "q_nom"_a, "v_nom"_a,
            "Replaces the nominal trajectories, (N + 1, nq) and (N + 1, nv).")
+      .def("set_environment", &TrajectoryOptimizer::set_environment, "environment"_a,
+           "Replaces the environment's shapes (e.g. ground measured under the feet); the number of each "
+           "kind stays the construction's.")
       .def("make_state", &TrajectoryOptimizer::make_state,
            "A state on a cold start: q_t = q_init at every knot, the initial trust region, unit scaling.")
       .def("set_initial_guess", &TrajectoryOptimizer::set_initial_guess, "state"_a, "q_guess"_a,

@@ -3,10 +3,12 @@
 // The contact-implicit MPC controller (proposed and CI-MPC only).
 
 #include <memory>
+#include <optional>
 #include <vector>
 #include <Eigen/Core>
 
 #include "cimpc/contact/environment.hpp"
+#include "cimpc/control/foothold_patches.hpp"
 #include "cimpc/control/walking_controller.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
 
@@ -29,7 +31,9 @@ class MpcController final : public WalkingController {
         weights_(params.mpc.weights(biped.model, biped.description)),
         plan_q_(biped.model.nq),
         plan_v_(biped.model.nv),
-        plan_tau_(biped.model.nv) {}
+        plan_tau_(biped.model.nv) {
+    if (mpc_.foothold_patches.enabled) patches_.emplace(biped, environment, mpc_.foothold_patches);
+  }
 
   /// The reference generator's settings for the MPC: N + 1 knots mpc.time_step apart, turns
   /// planned when WalkerParameters::plan_turns.
@@ -73,6 +77,8 @@ class MpcController final : public WalkingController {
   }
 
   int last_iterations() const override { return stats_.num_iterations; }
+  /// Replans whose MPC environment had a foothold patch (MpcParameters::foothold_patches).
+  int patched_replans() const { return patched_replans_; }
 
  private:
   // One replan: the reference, then the solve into candidate_, kept only when it succeeded and
@@ -105,6 +111,11 @@ class MpcController final : public WalkingController {
     const Model& model = planner_.model();
     const int N = mpc_.num_steps;
     std::vector<Eigen::VectorXd> guess(N + 1);
+    if (patches_) {  // the ground under a resting foot, from the state the MPC starts at
+      patches_->update(q, v, planner_.clock().stance == hlip::Foot::kLeft ? Side::kLeft : Side::kRight);
+      if (patches_->active() > 0) ++patched_replans_;
+      if (optimizer_) optimizer_->set_environment(patches_->environment());
+    }
     if (!optimizer_) {
       idto::ProblemDefinition problem;
       problem.num_steps = N;
@@ -118,7 +129,8 @@ class MpcController final : public WalkingController {
       problem.R = weights_.R;
       problem.Qf_q = weights_.Qf_q;
       problem.Qf_v = weights_.Qf_v;
-      optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(model, environment_, problem, mpc_.solver);
+      optimizer_ = std::make_unique<idto::TrajectoryOptimizer>(
+          model, patches_ ? patches_->environment() : environment_, problem, mpc_.solver);
       state_ = std::make_unique<idto::TrajectoryOptimizerState>(optimizer_->make_state());
     } else {
       optimizer_->set_initial_state(q, v);
@@ -142,6 +154,8 @@ class MpcController final : public WalkingController {
   HlipReferencePlanner planner_;
   Environment environment_;
   MpcParameters mpc_;
+  std::optional<FootholdPatches> patches_;  ///< when mpc.foothold_patches.enabled
+  int patched_replans_ = 0;
   MpcParameters::Weights weights_;  ///< mpc_'s weights for this robot
   std::unique_ptr<idto::TrajectoryOptimizer> optimizer_;  ///< built at the first solve
   std::unique_ptr<idto::TrajectoryOptimizerState> state_;  ///< its warm start and workspace

@@ -82,6 +82,10 @@ inline WalkerParameters scaled_settings(WalkerParameters p, const SizeRatio& r) 
   contact.smoothing *= length;
   contact.dissipation_velocity *= speed;
   contact.stiction_velocity *= speed;
+  m.foothold_patches.min_height *= length;
+  m.foothold_patches.max_height *= length;
+  m.foothold_patches.half_size *= length;
+  m.foothold_patches.max_speed *= speed;
   // HLIP and the reference
   hlip::Hlip3dParameters& h = p.reference.hlip;
   h.hlip.t_ssp *= time;

@@ -4,6 +4,7 @@
 // generator and the simulator (WalkerParameters::defaults(): docs/walker.md#settings-files).
 // Per-joint settings are written by role (JointValues), so they fit any biped.
 
+#include <cmath>
 #include <string>
 #include <Eigen/Core>
 
@@ -33,6 +34,27 @@ inline ControllerKind parse_controller(const std::string& name) {
   throw ConfigError("unknown controller '" + excerpt(name) + "' (expected hlip, proposed or mpc)");
 }
 
+/// When a foot counts as resting on ground the MPC's environment lacks, and the patch put under it.
+struct FootholdPatchParameters {
+  bool enabled = false;
+  double min_height = 0.005;  ///< [m] every sphere of the foot at least this far above the known environment
+  double max_height = 0.10;   ///< [m] its lowest sphere at most this far: higher is a foot in the air
+  double max_speed = 0.3;     ///< [m/s] every sphere of the foot slower than this (a foot rocking on a bump: 0.05-0.3)
+  double half_size = 0.03;    ///< [m] half side of the square patch under each sphere
+
+  /// @throws ConfigError naming the first value out of range (keys as in walker.yaml)
+  void validate() const {
+    const auto check = [](bool ok, const char* what) {
+      if (!ok) throw ConfigError(std::string("mpc.foothold_patches: ") + what);
+    };
+    check(std::isfinite(min_height) && min_height >= 0, "min_height must be finite and >= 0");
+    check(std::isfinite(max_height) && max_height > min_height && max_height <= 1.0,
+          "max_height must be in (min_height, 1] m");
+    check(std::isfinite(max_speed) && max_speed > 0 && max_speed <= 10, "max_speed must be in (0, 10] m/s");
+    check(std::isfinite(half_size) && half_size > 0 && half_size <= 0.5, "half_size must be in (0, 0.5] m");
+  }
+};
+
 /// The CI-MPC set-up (docs/method/hlip.md#mpc-set-up; weights of the paper's Table III).
 struct MpcParameters {
   int num_steps = 25;            ///< N (the paper table's value; its code has 20)
@@ -44,6 +66,8 @@ struct MpcParameters {
   JointValues Qq, Qv, R;
   /// the paper's terminal weights are the running ones scaled: Qf_q = s_q Qq, Qf_v = s_v Qv
   double terminal_q_scaling = 10.0, terminal_v_scaling = 10.0;
+  /// the ground under a resting foot that the MPC's environment lacks (FootholdPatches)
+  FootholdPatchParameters foothold_patches;
 
   static MpcParameters paper_defaults() {
     MpcParameters m;

@@ -196,6 +196,16 @@ inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
     io::read_solver_parameters(*solver, mpc.solver);
   }
   mpc.solver.max_iterations = iterations;
+  if (auto n = m.find("foothold_patches")) {
+    const YamlMap f = n->as_map({"enabled", "min_height", "max_height", "max_speed", "half_size"});
+    control::FootholdPatchParameters& fp = mpc.foothold_patches;
+    fp.enabled = f.get<bool>("enabled", fp.enabled);
+    fp.min_height = ranged(f, "min_height", fp.min_height, {0, 0.5});
+    fp.max_height = ranged(f, "max_height", fp.max_height, {0, 1, true});
+    fp.max_speed = ranged(f, "max_speed", fp.max_speed, {0, 10, true});
+    fp.half_size = ranged(f, "half_size", fp.half_size, {0, 0.5, true});
+    if (!(fp.max_height > fp.min_height)) f.fail("max_height", "must be above min_height");
+  }
 }
 
 // conventions: {preset: paper_code | cimpc, then any switch by name} (docs/method/hlip.md#as-coded-switches)
@@ -280,7 +290,7 @@ inline control::WalkerParameters read_walker_parameters(
   if (auto n = top.find("pd")) read_pd(n->as_map({"kp", "kd"}), p);
   if (auto n = top.find("mpc")) {
     read_mpc(n->as_map({"num_steps", "time_step", "iterations", "replan_period", "Qq", "Qv", "R",
-                        "Qf_q_scaling", "Qf_v_scaling", "solver"}),
+                        "Qf_q_scaling", "Qf_v_scaling", "solver", "foothold_patches"}),
              p.mpc);
   }
   if (auto n = top.find("conventions")) {

@@ -72,6 +72,8 @@ class HlipReferencePlanner {
   }
 
   const Model& model() const { return model_; }
+  /// The gait clock after the last plan(): its step, stance foot and phase.
+  const hlip::GaitClock& clock() const { return clock_; }
 
  private:
   Model model_;

@@ -252,6 +252,11 @@ class TrajectoryOptimizerTpl {
   void set_initial_state(ConstRefVectorX<Scalar> q_init, ConstRefVectorX<Scalar> v_init);
   /// Replaces the nominal trajectories (N + 1 knots each). Does not allocate.
   void set_nominal(const Trajectory& q_nom, const Trajectory& v_nom);
+  /// Replaces the environment's shapes (MPC: the ground measured under the feet). The number
+  /// of shapes of each kind is fixed at construction, since States are sized by it. Does not
+  /// allocate when the names are short.
+  /// @throws ConfigError if a count differs or a shape is invalid
+  void set_environment(const EnvironmentTpl<Scalar>& environment);
 
   // ---- the state (where a solve starts and what it writes) ----
 

@@ -193,6 +193,23 @@ void TrajectoryOptimizerTpl<Scalar>::set_nominal(const Trajectory& q_nom, const 
   }
 }
 
+template <typename Scalar>
+void TrajectoryOptimizerTpl<Scalar>::set_environment(const EnvironmentTpl<Scalar>& environment) {
+  CIMPC_CHECK_AS(ConfigError,
+                 environment.half_spaces.size() == environment_.half_spaces.size() &&
+                     environment.boxes.size() == environment_.boxes.size() &&
+                     environment.spheres.size() == environment_.spheres.size(),
+                 "set_environment: the environment must keep its shape counts ("
+                     << environment_.half_spaces.size() << " half-spaces, " << environment_.boxes.size()
+                     << " boxes, " << environment_.spheres.size() << " spheres), got "
+                     << environment.half_spaces.size() << ", " << environment.boxes.size() << ", "
+                     << environment.spheres.size());
+  environment.validate();
+  environment_.half_spaces = environment.half_spaces;
+  environment_.boxes = environment.boxes;
+  environment_.spheres = environment.spheres;
+}
+
 // ---------------------------------------------------------------- state
 
 template <typename Scalar>
