@@ -481,3 +481,25 @@ TEST_CASE("closed loop: a fall is recorded with its cause", "[closed_loop][fault
   CHECK(calm.summary.fall_cause == control::FallCause::kNone);
   CHECK(control::walk_summary_json("stand", "hlip", calm.summary)["fall_cause"] == "");
 }
+
+TEST_CASE("closed loop: a state that blows up is the simulator's failure, measured before it",
+          "[closed_loop][faults]") {
+  // 1e8 N for one step: 4.5e3 m/s of base speed, beyond what any fall reaches (a fallen robot's
+  // chattering joints stay below 1e3 rad/s in the runs of docs/experiments.md)
+  const control::Biped& biped = test::achilles_biped();
+  control::Scenario blow = control::make_scenario("stand");
+  blow.duration = 1.0;
+  blow.pushes = {control::Push{0.5, 0.001, Eigen::Vector3d(1e8, 0.0, 0.0)}};
+  const control::RunResult run =
+      control::run_closed_loop(biped, blow, control::ControllerKind::kHlip, control::WalkerParameters::paper_defaults());
+  REQUIRE(run.summary.fell);
+  CHECK(run.summary.fall_cause == control::FallCause::kSimulator);
+  CHECK_THAT(run.summary.failure, Catch::StartsWith("simulator: the state diverged at t = 0.50"));
+  CHECK_THAT(run.summary.failure, Catch::EndsWith("the limit is 1000 m/s or rad/s)"));
+  CHECK(run.summary.duration_s > 0.5);  // the step of the push, whichever side of 0.5 s it rounds to
+  CHECK(run.summary.duration_s < 0.5025);
+  // distance and heading from the state before the blow-up (HLIP only steps in place: a few
+  // centimetres), not the 4.5 m the pushed step moves the base
+  CHECK(run.summary.distance_m < 0.3);
+  CHECK(std::isfinite(run.summary.final_heading_error_deg));
+}

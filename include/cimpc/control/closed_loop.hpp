@@ -115,6 +115,12 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   sim::PdTarget target{biped.q_standing(), Eigen::VectorXd::Zero(model.nv), kp, kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
+  // the state before the last step: where a numerical failure of the simulator leaves the robot
+  Eigen::VectorXd q_before(model.nq);
+  bool simulator_failed = false;
+  // faster than this, the simulated state has left physics (a blow-up, e.g. a mass matrix
+  // going singular over the next steps): the simulator's numerical failure
+  constexpr double kDivergedSpeed = 1e3;  // [m/s, rad/s]
   const ControllerFaults& faults = scenario.faults;
   ctrl->inject_solve_failures(faults.solve_failure_every);
   double measured_at = 0.0;
@@ -154,12 +160,24 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
       metrics.add_controller_time(ms);
       result.replans.push_back(ReplanRecord{t, ms, ctrl->last_iterations()});
     }
+    q_before = simulator.q();
     try {
       simulator.step(tau_applied, &target);
     } catch (const NumericalError& e) {  // SimulationError: the simulator's numerical failure
       result.summary.fell = true;
       result.summary.fall_cause = FallCause::kSimulator;
       result.summary.failure = e.what();
+      simulator_failed = true;
+      break;
+    }
+    if (const double speed = simulator.v().cwiseAbs().maxCoeff(); !(speed <= kDivergedSpeed)) {
+      std::ostringstream msg;
+      msg << "simulator: the state diverged at t = " << simulator.time() << " s (a velocity of " << speed
+          << ", the limit is " << kDivergedSpeed << " m/s or rad/s)";
+      result.summary.fell = true;
+      result.summary.fall_cause = FallCause::kSimulator;
+      result.summary.failure = msg.str();
+      simulator_failed = true;
       break;
     }
     if (simulator.q()[hlip::BodyLayout::kBasePositionQ + 2] < params.fall_height) {
@@ -183,10 +201,12 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   s.state_faults = ctrl->state_faults();
   metrics.summarize(s);
   s.duration_s = simulator.time();
-  s.distance_m = (simulator.q().segment<2>(4) - q_start.segment<2>(4)).norm();
+  // after a numerical failure the simulator's state is not the robot's: the last good one is
+  const Eigen::VectorXd& q_end = simulator_failed ? q_before : simulator.q();
+  s.distance_m = (q_end.segment<2>(4) - q_start.segment<2>(4)).norm();
   s.real_time_factor = wall_s > 0 ? s.duration_s / wall_s : 0.0;
   Data data(model);
-  forward_kinematics(model, data, simulator.q());
+  forward_kinematics(model, data, q_end);
   const double yaw = internal::yaw_of(data.X_WB[1].R);
   s.final_heading_error_deg = std::abs(std::remainder(yaw - heading, 2 * std::numbers::pi)) * 180.0 / std::numbers::pi;
   return result;
