@@ -94,3 +94,21 @@ TEST_CASE("centre of mass, its jacobian and the centroidal momentum", "[com]") {
     CHECK((data.com - com).norm() < 1e-14);
   }
 }
+
+TEST_CASE("frame_placement is the frame's entry of update_frame_placements; ids are checked", "[kinematics]") {
+  std::mt19937 rng(12);
+  for (const Model& model : test::sample_models_with_achilles()) {
+    Data data(model);
+    forward_kinematics(model, data, test::random_state(model, rng).q);
+    update_frame_placements(model, data);
+    for (int f = 0; f < static_cast<int>(model.frames.size()); ++f) {
+      const Transform X = frame_placement(model, data, f);
+      CHECK(X.R == data.X_WF[static_cast<std::size_t>(f)].R);  // bit for bit
+      CHECK(X.p == data.X_WF[static_cast<std::size_t>(f)].p);
+    }
+    const int n = static_cast<int>(model.frames.size());
+    CHECK_THROWS_WITH(frame_placement(model, data, n),
+                      "frame_placement: frame index " + std::to_string(n) + " out of range [0, " + std::to_string(n) + ")");
+    CHECK_THROWS_AS(frame_placement(model, data, -1), DimensionError);
+  }
+}

@@ -61,10 +61,8 @@ inline py::array_t<double> stack_rows(const std::vector<Eigen::VectorXd>& rows, 
 }
 
 /// A JSON value (summary.json, an experiment's summary) as Python objects.
-inline py::object to_python(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-inline py::object to_python(const nlohmann::json& j) {
+template <typename Json>  // nlohmann::json or ordered_json
+py::object to_python(const Json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 

@@ -215,13 +215,7 @@ void bind_dynamics(py::module_& m) {
   m.def("update_frame_placements", [](const Model& model, Data& data) { update_frame_placements(model, data); },
         "model"_a, "data"_a, "Frame placements data.X_WF (after forward_kinematics).");
   m.def("frame_placement",
-        [](const Model& model, const Data& data, int frame_id) {
-          CIMPC_CHECK_AS(DimensionError, frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
-                         "frame_placement: frame index " << frame_id << " out of range [0, " << model.frames.size()
-                                                         << ")");
-          const Frame& f = model.frames[static_cast<std::size_t>(frame_id)];
-          return data.X_WB[static_cast<std::size_t>(f.body)] * f.X_BF;
-        },
+        [](const Model& model, const Data& data, int frame_id) { return frame_placement(model, data, frame_id); },
         "model"_a, "data"_a, "frame_id"_a, "World placement X_WF of a frame (after forward_kinematics).");
 
   py::enum_<ReferenceFrame>(m, "ReferenceFrame", "Frame in which a Jacobian or a frame velocity is expressed.")

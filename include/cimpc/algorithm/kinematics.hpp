@@ -28,6 +28,11 @@ void forward_kinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
                         ConstRefVectorX<Scalar> q, ConstRefVectorX<Scalar> v,
                         ConstRefVectorX<Scalar> a);
 
+/// World placement X_WF of one frame, X_WB X_BF, from data.X_WB (call forward_kinematics first).
+/// @throws DimensionError if frame_id is not a frame of model
+template <typename Scalar>
+TransformTpl<Scalar> frame_placement(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame_id);
+
 /// World placements of every frame, data.X_WF, from data.X_WB (call forward_kinematics first).
 template <typename Scalar>
 void update_frame_placements(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data);

@@ -92,11 +92,29 @@ void forward_kinematics(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data,
                                  Vector6<Scalar>::Zero());
 }
 
+namespace internal {
+
+// X_WF = X_WB X_BF of frame f, unchecked
+template <typename Scalar>
+TransformTpl<Scalar> frame_placement_unchecked(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data,
+                                               std::size_t f) {
+  return data.X_WB[static_cast<std::size_t>(model.frames[f].body)] * model.frames[f].X_BF;
+}
+
+}  // namespace internal
+
+template <typename Scalar>
+TransformTpl<Scalar> frame_placement(const ModelTpl<Scalar>& model, const DataTpl<Scalar>& data, int frame_id) {
+  internal::check_data(model, data);
+  CIMPC_CHECK_AS(DimensionError, frame_id >= 0 && frame_id < static_cast<int>(model.frames.size()),
+                 "frame_placement: frame index " << frame_id << " out of range [0, " << model.frames.size() << ")");
+  return internal::frame_placement_unchecked(model, data, static_cast<std::size_t>(frame_id));
+}
+
 template <typename Scalar>
 void update_frame_placements(const ModelTpl<Scalar>& model, DataTpl<Scalar>& data) {
   internal::check_data(model, data);
-  for (std::size_t f = 0; f < model.frames.size(); ++f)
-    data.X_WF[f] = data.X_WB[model.frames[f].body] * model.frames[f].X_BF;
+  for (std::size_t f = 0; f < model.frames.size(); ++f) data.X_WF[f] = internal::frame_placement_unchecked(model, data, f);
 }
 
 }  // namespace cimpc
