@@ -245,6 +245,11 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
       {"conventions:\n  arms: folded\n", "'conventions.arms'"},
       {"estimator:\n  measurement_std: 0\n", "walker.yaml:2: 'estimator.measurement_std' must be in (0, 10], got 0"},
       {"estimator:\n  acceleration_std: -5\n", "walker.yaml:2: 'estimator.acceleration_std' must be in (0, 1e+06], got -5"},
+      {"mpc:\n  foothold_patches: {max_speed: 0}\n",
+       "walker.yaml:2: 'mpc.foothold_patches.max_speed' must be in (0, 10], got 0"},
+      {"mpc:\n  foothold_patches: {min_height: 0.2, max_height: 0.1}\n",
+       "walker.yaml:2: 'mpc.foothold_patches.max_height' must be above min_height"},
+      {"mpc:\n  foothold_patches: {size: 1}\n", "unknown key 'size'"},
   };
   for (const auto& [text, message] : out_of_range) {
     INFO(text);

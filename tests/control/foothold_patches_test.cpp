@@ -1,6 +1,6 @@
 // Foothold patches (control/foothold_patches.hpp): none on the known ground, one under each
 // sphere of a foot that rests above it with its top at the sphere's lowest point, none for a
-// foot that moves or is high in the air; and the settings' ranges.
+// foot that moves or is high in the air; and the settings.
 
 #include <catch2/catch.hpp>
 
@@ -89,22 +89,12 @@ TEST_CASE("foothold patches: none on the known ground, under resting feet above 
   }
 }
 
-TEST_CASE("foothold patches: the settings' ranges are checked with the key named", "[foothold_patches]") {
-  const auto message = [](const std::string& text) {
-    try {
-      control::read_walker_parameters(io::load_yaml_string(text, "walker.yaml"));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
-  CHECK(message("mpc: {foothold_patches: {enabled: true, max_speed: 0.3}}") == "accepted");
-  CHECK(message("mpc: {foothold_patches: {max_speed: 0}}").find("max_speed") != std::string::npos);
-  const std::string inverted = message("mpc: {foothold_patches: {min_height: 0.2, max_height: 0.1}}");
-  INFO(inverted);
-  CHECK(inverted.find("max_height") != std::string::npos);
-  CHECK(inverted.find("must be above min_height") != std::string::npos);
-  CHECK(message("mpc: {foothold_patches: {size: 1}}").find("size") != std::string::npos);
+TEST_CASE("foothold patches: the settings are read, and checked in code too", "[foothold_patches]") {
+  // the YAML ranges are in closed_loop_test.cpp's table of every walker setting
+  const control::WalkerParameters p = control::read_walker_parameters(
+      io::load_yaml_string("mpc: {foothold_patches: {enabled: true, max_speed: 0.3}}", "walker.yaml"));
+  CHECK(p.mpc.foothold_patches.enabled);
+  CHECK(p.mpc.foothold_patches.max_speed == 0.3);
   control::FootholdPatchParameters bad;
   bad.half_size = std::nan("");
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("half_size"));

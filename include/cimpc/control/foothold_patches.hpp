@@ -11,6 +11,7 @@
 #include "cimpc/contact/environment.hpp"
 #include "cimpc/contact/signed_distance.hpp"
 #include "cimpc/control/biped.hpp"
+#include "cimpc/control/run_metrics.hpp"
 #include "cimpc/control/walker_parameters.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/multibody/data.hpp"
@@ -33,23 +34,13 @@ class FootholdPatches {
   FootholdPatches(const Biped& biped, const Environment& known, const FootholdPatchParameters& parameters)
       : model_(biped.model), data_(model_), known_(known), environment_(known), parameters_(parameters) {
     parameters_.validate();
-    for (const Side side : {Side::kLeft, Side::kRight}) {
-      std::vector<int>& foot = feet_[side == Side::kLeft ? 0 : 1];
-      for (const SphereRoleEntry& e : biped.description.spheres) {
-        if (e.side != side || e.role == SphereRole::kHand) continue;
-        for (std::size_t k = 0; k < model_.contact_spheres.size(); ++k)
-          if (model_.contact_spheres[k].name == e.sphere) foot.push_back(static_cast<int>(k));
-      }
-    }
-    for (const auto& foot : feet_) {
-      for (const int s : foot) {
-        (void)s;
-        Box b;
-        b.half_extents = Eigen::Vector3d(parameters_.half_size, parameters_.half_size, kPatchHalfDepth);
-        b.p_WO = Eigen::Vector3d(0, 0, -kParkedDepth);
-        environment_.boxes.push_back(b);
-      }
-    }
+    const std::vector<RunMetrics::SphereUse> uses = RunMetrics::sphere_uses(model_, biped.description);
+    for (std::size_t k = 0; k < uses.size(); ++k)
+      if (uses[k].role != SphereRole::kHand) feet_[uses[k].side == Side::kLeft ? 0 : 1].push_back(static_cast<int>(k));
+    Box parked;
+    parked.half_extents = Eigen::Vector3d(parameters_.half_size, parameters_.half_size, kPatchHalfDepth);
+    parked.p_WO = Eigen::Vector3d(0, 0, -kParkedDepth);
+    environment_.boxes.insert(environment_.boxes.end(), feet_[0].size() + feet_[1].size(), parked);
     pairs_.reserve(static_cast<std::size_t>(known_.num_shapes()));
     centres_.resize(model_.contact_spheres.size());
     q_ahead_.resize(model_.nq);
