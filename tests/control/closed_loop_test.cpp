@@ -148,6 +148,8 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
   CHECK(file.mpc.time_step == code.mpc.time_step);
   CHECK(file.mpc.solver.max_iterations == code.mpc.solver.max_iterations);
   CHECK(file.mpc.replan_period == code.mpc.replan_period);
+  CHECK(file.mpc.coarse_stride == code.mpc.coarse_stride);
+  CHECK(file.mpc.fine_steps == code.mpc.fine_steps);
   const control::Biped& a = test::achilles_biped();
   const control::MpcParameters::Weights wf = file.mpc.weights(a.model, a.description);
   const control::MpcParameters::Weights wc = code.mpc.weights(a.model, a.description);
@@ -250,6 +252,9 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
       {"mpc:\n  foothold_patches: {min_height: 0.2, max_height: 0.1}\n",
        "walker.yaml:2: 'mpc.foothold_patches.max_height' must be above min_height"},
       {"mpc:\n  foothold_patches: {size: 1}\n", "unknown key 'size'"},
+      {"mpc:\n  coarse_stride: 0\n", "walker.yaml:2: 'mpc.coarse_stride' must be in [1, 10], got 0"},
+      {"mpc:\n  fine_steps: 26\n", "walker.yaml:2: 'mpc.fine_steps' must be in [0, 25], got 26"},
+      {"mpc:\n  num_steps: 10\n  fine_steps: 12\n", "walker.yaml:3: 'mpc.fine_steps' must be in [0, 10], got 12"},
   };
   for (const auto& [text, message] : out_of_range) {
     INFO(text);
@@ -420,6 +425,55 @@ TEST_CASE("closed loop: between replans the MPC controller and the metrics do no
   CHECK(target.q_ref.allFinite());
   CHECK(tau.head<6>().norm() == 0.0);  // feed-forward on the joints only
   CHECK(tau.tail(18).norm() > 1.0);    // the knees carry the weight
+}
+
+TEST_CASE("closed loop: the MPC's knots spaced unevenly", "[closed_loop][mpc][uneven]") {
+  control::WalkerParameters params = control::WalkerParameters::defaults();
+  control::MpcParameters& m = params.mpc;
+  CHECK_FALSE(m.uneven());
+  CHECK(m.intervals().empty());
+  CHECK(m.grid_intervals() == 25);
+  m.fine_steps = 12;
+  m.coarse_stride = 3;
+  REQUIRE(m.uneven());
+  CHECK(m.grid_index(12) == 12);
+  CHECK(m.grid_index(13) == 15);
+  CHECK(m.grid_intervals() == 12 + 13 * 3);
+  const std::vector<double> h = m.intervals();
+  REQUIRE(h.size() == 25);
+  CHECK(h.front() == Approx(0.02));
+  CHECK(h.back() == Approx(0.06));
+  CHECK(m.knot_times().back() == Approx(12 * 0.02 + 13 * 0.06));
+  // the reference is planned on the 0.02 s grid over the whole horizon
+  const hlip::ReferenceGeneratorParameters r = control::MpcController::reference_parameters(params, false);
+  CHECK(r.options.num_intervals == 51);
+  CHECK(r.options.dt == 0.02);
+  // between replans: the plan read on the uneven grid, without allocating
+  const control::Biped& biped = test::achilles_biped();
+  const Model& model = biped.model;
+  control::MpcController mpc(biped, Environment::flat_ground(), params, /*standing_only=*/false);
+  const hlip::HlipCommand command = control::make_scenario("stand").command_at(0.0);
+  const Eigen::VectorXd q = biped.q_standing(), v = Eigen::VectorXd::Zero(model.nv);
+  sim::Simulator::PdTarget target{q, Eigen::VectorXd::Zero(model.nv), on_achilles(params.kp), on_achilles(params.kd)};
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv);
+  CHECK(mpc.update(0.0, q, v, command, 0.0, target, tau));
+  tau.setZero();
+  Eigen::internal::set_is_malloc_allowed(false);
+  mpc.update(0.001, q, v, command, 0.0, target, tau);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(target.q_ref.allFinite());
+  CHECK(tau.tail(18).norm() > 1.0);
+  // and it walks
+  control::Scenario walk = control::make_scenario("walk");
+  walk.duration = 4.0;  // the command ramps to 0.5 m/s over 1..4 s
+  const control::RunResult run = control::run_closed_loop(biped, walk, control::ControllerKind::kProposed, params);
+  CHECK_FALSE(run.summary.fell);
+  CHECK(run.summary.solver_failures == 0);
+  CHECK(run.summary.distance_m > 0.3);  // 0.48 m: standing still would be below 0.05 m
+  // settings out of range are refused by name
+  m.fine_steps = -1;
+  CHECK_THROWS_WITH(control::MpcController(biped, Environment::flat_ground(), params, false),
+                    Catch::Contains("mpc.fine_steps must be >= 0, got -1"));
 }
 
 TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop][faults]") {

@@ -311,6 +311,7 @@ idto::ProblemDefinitionTpl<AD> ad_problem(const idto::ProblemDefinition& p, int 
   idto::ProblemDefinitionTpl<AD> out;
   out.num_steps = p.num_steps;
   out.time_step = AD(p.time_step, Eigen::VectorXd::Zero(nd));
+  for (const double h : p.time_steps) out.time_steps.push_back(AD(h, Eigen::VectorXd::Zero(nd)));
   out.q_init = constant(p.q_init);
   out.v_init = constant(p.v_init);
   for (const auto& q : p.q_nom) out.q_nom.push_back(constant(q));
@@ -395,6 +396,10 @@ TEST_CASE("gradient and Gauss-Newton Hessian with contact equal AutoDiffScalar's
       q[t] = integrate(model, p.q_init, dq);
     }
     check_against_autodiff(model, Environment::flat_ground(), p, params, q);
+    // uneven knots, as the MPC's fine-then-coarse grid
+    idto::ProblemDefinition uneven = p;
+    uneven.time_steps = {0.02, 0.05, 0.03};
+    check_against_autodiff(model, Environment::flat_ground(), uneven, params, q);
   }
 }
 

@@ -53,9 +53,18 @@ Eigen::MatrixXd numerical_residual_jacobian(idto::TrajectoryOptimizer& opt, cons
   return J;
 }
 
-void check_derivatives(const Model& model, int N, unsigned seed) {
+// Intervals h_1..h_N that differ from each other by up to a factor 4.
+std::vector<double> uneven_intervals(int N) {
+  const double pattern[] = {0.02, 0.05, 0.03, 0.08, 0.04};
+  std::vector<double> h(N);
+  for (int t = 0; t < N; ++t) h[t] = pattern[t % 5];
+  return h;
+}
+
+void check_derivatives(const Model& model, int N, unsigned seed, bool uneven = false) {
   std::mt19937 rng(seed);
-  const test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+  test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+  if (uneven) rp.problem.time_steps = uneven_intervals(N);
   idto::TrajectoryOptimizer opt(model, rp.problem);
   Eigen::VectorXd g;
   idto::PentaDiagonalMatrix H(N + 1, model.nv);
@@ -120,11 +129,13 @@ TEST_CASE("analytic partials of tau agree with central differences", "[idto][der
                                io::load_urdf(test::achilles_urdf_path())};
   models[0].damping.setConstant(0.2);
   unsigned seed = 3;
+  for (const bool uneven : {false, true})
   for (const Model& model : models) {
-    INFO("model " << model.name);
+    INFO("model " << model.name << (uneven ? ", uneven knots" : ""));
     std::mt19937 rng(seed++);
     const int N = 4;
-    const test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+    test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+    if (uneven) rp.problem.time_steps = uneven_intervals(N);
     idto::SolverParameters fd;
     fd.derivatives = idto::DerivativeMethod::kCentralDifferences;
     idto::TrajectoryOptimizer analytic(model, rp.problem);
@@ -153,4 +164,61 @@ TEST_CASE("gradient and Gauss-Newton Hessian agree with finite differences", "[i
   SECTION("free box (quaternion path)") { check_derivatives(build_free_box<double>(), 4, 3); }
   SECTION("random floating tree") { check_derivatives(build_random_tree<double>(6, true, 8), 3, 4); }
   SECTION("Achilles") { check_derivatives(io::load_urdf(test::achilles_urdf_path()), 3, 5); }
+  SECTION("pendulum, uneven knots") {
+    Model model = build_pendulum<double>(1.0, 0.5);
+    model.damping[0] = 0.1;
+    check_derivatives(model, 6, 6, true);
+  }
+  SECTION("free box, uneven knots") { check_derivatives(build_free_box<double>(), 5, 7, true); }
+  SECTION("Achilles, uneven knots") { check_derivatives(io::load_urdf(test::achilles_urdf_path()), 3, 8, true); }
+}
+
+// The cost on an uneven grid against the pendulum's equation of motion written out by hand:
+// v_t = (q_t - q_{t-1}) / h_t, a_t = (v_{t+1} - v_t) / h_{t+1},
+// tau_t = m l^2 a_t + b v_{t+1} + g(q_{t+1}), L = sum_t h_{t+1} (...) + terminal terms.
+TEST_CASE("the cost on an uneven grid is the hand-written sum for a pendulum", "[idto][derivatives]") {
+  Model model = build_pendulum<double>(1.0, 0.5);
+  model.damping[0] = 0.1;
+  const int N = 5;
+  idto::ProblemDefinition p = test::pendulum_swing_up(N, 0.05);
+  p.time_steps = uneven_intervals(N);
+  p.v_init[0] = 0.4;
+  p.Qq[0] = 0.7;
+  const idto::TrajectoryOptimizer opt(model, p);
+  Trajectory q(N + 1, Eigen::VectorXd::Zero(1));
+  for (int t = 1; t <= N; ++t) q[t][0] = 0.3 * t + 0.1 * t * t;
+  Data data(model);
+  const double ml2 = model.inertia[1].mass * 0.25 + 1e-3;
+  const auto h = [&](int t) { return p.time_steps[t - 1]; };
+  std::vector<double> v(N + 1);
+  v[0] = p.v_init[0];
+  for (int t = 1; t <= N; ++t) v[t] = (q[t][0] - q[t - 1][0]) / h(t);
+  double cost = 0;
+  for (int t = 0; t < N; ++t) {
+    const double a = (v[t + 1] - v[t]) / h(t + 1);
+    const double tau = ml2 * a + 0.1 * v[t + 1] + generalized_gravity(model, data, q[t + 1])[0];
+    const double eq = q[t][0] - p.q_nom[t][0], ev = v[t] - p.v_nom[t][0];
+    cost += h(t + 1) * (p.Qq[0] * eq * eq + p.Qv[0] * ev * ev + p.R[0] * tau * tau);
+  }
+  const double eq = q[N][0] - p.q_nom[N][0], ev = v[N] - p.v_nom[N][0];
+  cost += p.Qf_q[0] * eq * eq + p.Qf_v[0] * ev * ev;
+  CHECK(opt.calc_cost(q) == Approx(cost).epsilon(1e-12));
+}
+
+TEST_CASE("time_steps all equal to time_step give the even grid bit for bit", "[idto][derivatives]") {
+  const Model model = build_free_box<double>();
+  std::mt19937 rng(9);
+  const int N = 4;
+  const test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
+  idto::ProblemDefinition listed = rp.problem;
+  listed.time_steps.assign(N, 0.05);
+  listed.time_step = 0.0;  // not used when time_steps is given
+  const idto::TrajectoryOptimizer even(model, rp.problem), uneven(model, listed);
+  Eigen::VectorXd g_even, g_listed;
+  idto::PentaDiagonalMatrix H_even(N + 1, model.nv), H_listed(N + 1, model.nv);
+  even.calc_gradient_and_hessian(rp.q, g_even, H_even);
+  uneven.calc_gradient_and_hessian(rp.q, g_listed, H_listed);
+  CHECK(even.calc_cost(rp.q) == uneven.calc_cost(rp.q));
+  CHECK(g_even == g_listed);
+  CHECK(H_even.to_dense() == H_listed.to_dense());
 }

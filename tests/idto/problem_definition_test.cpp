@@ -33,6 +33,24 @@ TEST_CASE("a valid problem passes and bad problems raise named errors", "[idto][
   p.time_step = -0.1;
   CHECK_THROWS_WITH(p.validate(model), Catch::Contains("time_step"));
 
+  // uneven knots: h_1..h_N, each > 0; time_step is then not used
+  p = good;
+  p.time_step = 0.0;
+  p.time_steps = {0.02, 0.05, 0.1};
+  CHECK_NOTHROW(p.validate(model));
+  CHECK(p.knot_time(0) == 0.0);
+  CHECK(p.knot_time(2) == Approx(0.07));
+  CHECK(p.knot_time(3) == Approx(0.17));
+  CHECK_THROWS_WITH(p.knot_time(4), Catch::Contains("knot 4 is not in 0..3"));
+  p.time_steps = {0.02, 0.05};
+  CHECK_THROWS_AS(p.validate(model), DimensionError);
+  CHECK_THROWS_WITH(p.validate(model), Catch::Contains("'time_steps' has 2 entries, expected num_steps = 3"));
+  p.time_steps = {0.02, -0.05, 0.1};
+  CHECK_THROWS_AS(p.validate(model), ConfigError);
+  CHECK_THROWS_WITH(p.validate(model), Catch::Contains("'time_steps' entry 1 = -0.05, must be > 0"));
+  p.time_steps = {0.02, std::numeric_limits<double>::infinity(), 0.1};
+  CHECK_THROWS_WITH(p.validate(model), Catch::Contains("'time_steps' entry 1 = inf"));
+
   p = good;
   p.R[2] = -1.0;
   CHECK_THROWS_AS(p.validate(model), ConfigError);

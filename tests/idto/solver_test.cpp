@@ -371,6 +371,51 @@ TEST_CASE("the plan is interpolated between knots without allocation", "[idto][m
                   DimensionError);
 }
 
+TEST_CASE("on an uneven grid the plan is interpolated within the interval holding the time",
+          "[idto][mpc]") {
+  const Model model = build_free_box<double>();
+  idto::ProblemDefinition p = box_problem(model, 6, 0.05);
+  p.time_steps = {0.02, 0.02, 0.02, 0.06, 0.06, 0.06};
+  idto::SolverParameters params;
+  params.max_iterations = 5;
+  idto::TrajectoryOptimizer opt(model, p, params);
+  idto::TrajectoryOptimizerState opt_state = opt.make_state();
+  idto::Solution solution;
+  idto::SolverStats stats;
+  opt.solve(opt_state, solution, stats);
+  std::vector<double> times(7);
+  for (int k = 0; k <= 6; ++k) times[k] = p.knot_time(k);
+  Eigen::VectorXd q(7), v(6), tau(6);
+  Eigen::internal::set_is_malloc_allowed(false);
+  idto::interpolate_solution(model, solution, times, times[4], q, v, tau);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK((q - solution.q[4]).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - solution.tau[4]).norm() == 0.0);
+  // a quarter into the interval [0.06, 0.12]: a quarter of its tangent step, tau_3
+  idto::interpolate_solution(model, solution, times, 0.075, q, v, tau);
+  const Eigen::VectorXd quarter = 0.25 * difference(model, solution.q[3], solution.q[4]);
+  CHECK((difference(model, solution.q[3], q) - quarter).norm() < 1e-12);
+  CHECK((v - (0.75 * solution.v[3] + 0.25 * solution.v[4])).norm() < 1e-12);
+  CHECK((tau - solution.tau[3]).norm() == 0.0);
+  // in the fine part the even formula with 0.02 s agrees
+  Eigen::VectorXd q_even(7), v_even(6), tau_even(6);
+  idto::interpolate_solution(model, solution, times, 0.031, q, v, tau);
+  idto::interpolate_solution(model, solution, 0.02, 0.031, q_even, v_even, tau_even);
+  CHECK((q - q_even).norm() < 1e-12);
+  CHECK((v - v_even).norm() < 1e-12);
+  // clamped at both ends; times that do not increase are refused
+  idto::interpolate_solution(model, solution, times, 1.0, q, v, tau);
+  CHECK((q - solution.q.back()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - solution.tau.back()).norm() == 0.0);
+  idto::interpolate_solution(model, solution, times, -1.0, q, v, tau);
+  CHECK((q - solution.q.front()).cwiseAbs().maxCoeff() < 1e-12);
+  times[2] = times[1];
+  CHECK_THROWS_WITH(idto::interpolate_solution(model, solution, times, 0.0, q, v, tau),
+                    Catch::Contains("knot_times must increase (entry 2)"));
+  times.pop_back();
+  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, times, 0.0, q, v, tau), DimensionError);
+}
+
 TEST_CASE("the warm start is a value: copied, restored and replayed bit for bit", "[idto][mpc]") {
   const Model model = build_free_box<double>();
   const idto::ProblemDefinition p = box_problem(model, 8, 0.05);

@@ -112,6 +112,28 @@ def test_solve_releases_the_gil():
     assert ticks > 1000, f"the main thread ran only {ticks} times during the solve"
 
 
+def test_uneven_knots_equal_the_even_grid_when_all_equal_and_differ_otherwise():
+    config = cimpc.load_trajopt(PENDULUM)
+    parameters = cimpc.SolverParameters()
+    parameters.max_iterations = 10
+    even = cimpc.TrajectoryOptimizer(config.model, config.problem, parameters).solve()
+    listed = cimpc.load_trajopt(PENDULUM).problem
+    listed.time_steps = [listed.time_step] * listed.num_steps
+    same = cimpc.TrajectoryOptimizer(config.model, listed, parameters).solve()
+    np.testing.assert_array_equal(same.q, even.q)
+    uneven = cimpc.load_trajopt(PENDULUM).problem
+    uneven.time_steps = [0.025] * 20 + [0.075] * 20  # the same 2 s, fine then coarse
+    assert uneven.knot_time(40) == pytest.approx(2.0)
+    assert uneven.knot_time(20) == pytest.approx(0.5)
+    solution = cimpc.TrajectoryOptimizer(config.model, uneven, parameters).solve()
+    assert solution.q.shape == (41, 1)
+    assert solution.stats["final_cost"] < solution.stats["initial_cost"]
+    assert not np.array_equal(solution.q, even.q)
+    uneven.time_steps = [0.05] * 39
+    with pytest.raises(cimpc.DimensionError, match="time_steps"):
+        cimpc.TrajectoryOptimizer(config.model, uneven, parameters)
+
+
 def test_optimizer_errors_name_the_field():
     config = cimpc.load_trajopt(PENDULUM)
     problem = config.problem

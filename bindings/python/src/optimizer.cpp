@@ -172,12 +172,15 @@ void bind_optimizer(py::module_& m) {
   // ---- the problem ----
   using Problem = idto::ProblemDefinition;
   py::class_<Problem>(m, "ProblemDefinition",
-                      "min over q_1..q_N of dt sum_t (|q_t - qn_t|^2_Qq + |v_t - vn_t|^2_Qv + |tau_t|^2_R)\n"
+                      "min over q_1..q_N of sum_t h_{t+1} (|q_t - qn_t|^2_Qq + |v_t - vn_t|^2_Qv + |tau_t|^2_R)\n"
                       "+ |q_N - qn_N|^2_Qf_q + |v_N - vn_N|^2_Qf_v (docs/method/idto.md#cost). Weights are\n"
                       "diagonals of size nv (per velocity coordinate, also for positions: tangent-space errors).")
       .def(py::init<>())
       .def_readwrite("num_steps", &Problem::num_steps, "N >= 1: knots t = 0..N")
-      .def_readwrite("time_step", &Problem::time_step, "dt > 0 [s]")
+      .def_readwrite("time_step", &Problem::time_step, "dt > 0 [s]: every interval, unless time_steps is given")
+      .def_readwrite("time_steps", &Problem::time_steps,
+                     "h_1..h_N [s] for knots spaced unevenly (size N), or empty: every interval is time_step")
+      .def("knot_time", &Problem::knot_time, "t"_a, "time of knot t since knot 0 [s]")
       .def_readwrite("q_init", &Problem::q_init, "q_0, (nq,)")
       .def_readwrite("v_init", &Problem::v_init, "v_0, (nv,)")
       .def_property(

@@ -29,23 +29,26 @@ class MpcController final : public WalkingController {
         environment_(environment),
         mpc_(params.mpc),
         weights_(params.mpc.weights(biped.model, biped.description)),
+        knot_times_(params.mpc.knot_times()),
         plan_q_(biped.model.nq),
         plan_v_(biped.model.nv),
         plan_tau_(biped.model.nv) {
     if (mpc_.foothold_patches.enabled) patches_.emplace(biped, environment, mpc_.foothold_patches);
   }
 
-  /// The reference generator's settings for the MPC: N + 1 knots mpc.time_step apart, turns
-  /// planned when WalkerParameters::plan_turns.
+  /// The reference generator's settings for the MPC: its knots mpc.time_step apart over the
+  /// horizon (the MPC's knots when they are evenly spaced, a superset otherwise), turns planned
+  /// when WalkerParameters::plan_turns.
   static hlip::ReferenceGeneratorParameters reference_parameters(const WalkerParameters& params,
                                                                  bool standing_only) {
+    params.mpc.validate_knots();
     hlip::ReferenceGeneratorParameters r = params.reference;
     r.options = hlip::ReferenceOptions();
     r.hlip.plan_turns = params.plan_turns;
     if (params.plan_turns) {
       r.options.base_mode = hlip::BaseReferenceMode::kTurning;
     }
-    r.options.num_intervals = params.mpc.num_steps;
+    r.options.num_intervals = params.mpc.grid_intervals();
     r.options.dt = params.mpc.time_step;
     if (standing_only) r.options.alpha_override = 0.0;
     return r;
@@ -68,8 +71,7 @@ class MpcController final : public WalkingController {
     // no good plan yet: the targets hold the current pose, with no feed-forward
     if (!has_plan_) return replan;
     const Model& model = planner_.model();
-    idto::interpolate_solution(model, solution_, mpc_.time_step, t - t_solve_, plan_q_, plan_v_,
-                               plan_tau_);
+    interpolate_plan(solution_, t - t_solve_, plan_q_, plan_v_, plan_tau_);
     target.q_ref.tail(model.nq - 7) = plan_q_.tail(model.nq - 7);
     target.v_ref.tail(model.nv - 6) = plan_v_.tail(model.nv - 6);
     tau.tail(model.nv - 6) += plan_tau_.tail(model.nv - 6);
@@ -103,14 +105,38 @@ class MpcController final : public WalkingController {
     return true;
   }
 
+  /// The plan at `time` after its solve: on the knots' grid (the even formula when even).
+  void interpolate_plan(const idto::Solution& plan, double time, Eigen::Ref<Eigen::VectorXd> q,
+                        Eigen::Ref<Eigen::VectorXd> v, Eigen::Ref<Eigen::VectorXd> tau) const {
+    const Model& model = planner_.model();
+    if (mpc_.uneven()) {
+      idto::interpolate_solution(model, plan, knot_times_, time, q, v, tau);
+    } else {
+      idto::interpolate_solution(model, plan, mpc_.time_step, time, q, v, tau);
+    }
+  }
+
   /// The first solve builds the optimizer; it starts from the reference until a plan exists,
-  /// then from the last good plan at (now - its solve time) + k dt.
+  /// then from the last good plan at (now - its solve time) + t_k. The reference comes on the
+  /// time_step grid; knot k is its entry MpcParameters::grid_index(k).
   void solve(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-             const std::vector<Eigen::VectorXd>& q_nom, const std::vector<Eigen::VectorXd>& v_nom,
+             const std::vector<Eigen::VectorXd>& q_grid, const std::vector<Eigen::VectorXd>& v_grid,
              double now) {
     const Model& model = planner_.model();
     const int N = mpc_.num_steps;
     std::vector<Eigen::VectorXd> guess(N + 1);
+    const std::vector<Eigen::VectorXd>* q_nom = &q_grid;
+    const std::vector<Eigen::VectorXd>* v_nom = &v_grid;
+    if (mpc_.uneven()) {
+      q_knots_.resize(N + 1);
+      v_knots_.resize(N + 1);
+      for (int k = 0; k <= N; ++k) {
+        q_knots_[k] = q_grid[mpc_.grid_index(k)];
+        v_knots_[k] = v_grid[mpc_.grid_index(k)];
+      }
+      q_nom = &q_knots_;
+      v_nom = &v_knots_;
+    }
     if (patches_) {  // the ground under a resting foot, from the state the MPC starts at
       patches_->update(q, v, planner_.clock().stance == hlip::Foot::kLeft ? Side::kLeft : Side::kRight);
       if (patches_->active() > 0) ++patched_replans_;
@@ -120,10 +146,11 @@ class MpcController final : public WalkingController {
       idto::ProblemDefinition problem;
       problem.num_steps = N;
       problem.time_step = mpc_.time_step;
+      problem.time_steps = mpc_.intervals();
       problem.q_init = q;
       problem.v_init = v;
-      problem.q_nom = q_nom;
-      problem.v_nom = v_nom;
+      problem.q_nom = *q_nom;
+      problem.v_nom = *v_nom;
       problem.Qq = weights_.Qq;
       problem.Qv = weights_.Qv;
       problem.R = weights_.R;
@@ -134,16 +161,16 @@ class MpcController final : public WalkingController {
       state_ = std::make_unique<idto::TrajectoryOptimizerState>(optimizer_->make_state());
     } else {
       optimizer_->set_initial_state(q, v);
-      optimizer_->set_nominal(q_nom, v_nom);
+      optimizer_->set_nominal(*q_nom, *v_nom);
     }
     if (!has_plan_) {
-      for (int k = 0; k <= N; ++k) guess[k] = q_nom[k];
+      for (int k = 0; k <= N; ++k) guess[k] = (*q_nom)[k];
     } else {
       Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
       for (int k = 0; k <= N; ++k) {
         guess[k].resize(model.nq);
-        idto::interpolate_solution(model, solution_, mpc_.time_step,
-                                   now - t_solve_ + k * mpc_.time_step, guess[k], v_tmp, tau_tmp);
+        const double t_k = mpc_.uneven() ? knot_times_[k] : k * mpc_.time_step;
+        interpolate_plan(solution_, now - t_solve_ + t_k, guess[k], v_tmp, tau_tmp);
       }
     }
     guess[0] = q;
@@ -164,6 +191,8 @@ class MpcController final : public WalkingController {
   bool has_plan_ = false;
   idto::SolverStats stats_;
   double next_replan_ = 0.0, t_solve_ = 0.0;
+  std::vector<double> knot_times_;  ///< t_k of the MPC's knots (MpcParameters::knot_times)
+  std::vector<Eigen::VectorXd> q_knots_, v_knots_;  ///< the reference at the knots (uneven grid)
   Eigen::VectorXd plan_q_, plan_v_, plan_tau_;  ///< the plan at the current step
 };
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 #include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
@@ -58,7 +59,39 @@ struct FootholdPatchParameters {
 /// The CI-MPC set-up (docs/method/hlip.md#mpc-set-up; weights of the paper's Table III).
 struct MpcParameters {
   int num_steps = 25;            ///< N (the paper table's value; its code has 20)
-  double time_step = 0.05;       ///< [s]
+  double time_step = 0.05;       ///< [s] between knots (the first fine_steps intervals when coarse_stride > 1)
+  /// Knots spaced unevenly (docs/walker.md#uneven-knots): the first fine_steps intervals are
+  /// time_step long and the remaining N - fine_steps are coarse_stride time_steps long, so that
+  /// the horizon reaches further at the same N. The reference is built on the time_step grid
+  /// and read at the knots. coarse_stride 1 (the default): every interval is time_step.
+  int coarse_stride = 1;
+  int fine_steps = 0;  ///< 0..N, used when coarse_stride > 1
+
+  bool uneven() const { return coarse_stride > 1 && fine_steps < num_steps; }
+  /// @throws ConfigError naming the knot setting out of range (keys as in walker.yaml)
+  void validate_knots() const {
+    if (num_steps < 1) throw ConfigError("mpc.num_steps must be >= 1, got " + std::to_string(num_steps));
+    if (!(std::isfinite(time_step) && time_step > 0)) throw ConfigError("mpc.time_step must be finite and > 0");
+    if (coarse_stride < 1) throw ConfigError("mpc.coarse_stride must be >= 1, got " + std::to_string(coarse_stride));
+    if (fine_steps < 0) throw ConfigError("mpc.fine_steps must be >= 0, got " + std::to_string(fine_steps));
+  }
+  /// Index on the time_step grid of knot k (k itself on an even grid).
+  int grid_index(int k) const { return k <= fine_steps || !uneven() ? k : fine_steps + (k - fine_steps) * coarse_stride; }
+  /// Intervals of the reference's time_step grid spanned by the horizon.
+  int grid_intervals() const { return grid_index(num_steps); }
+  /// h_1..h_N for idto::ProblemDefinition::time_steps: empty on an even grid.
+  std::vector<double> intervals() const {
+    std::vector<double> h;
+    if (!uneven()) return h;
+    for (int k = 1; k <= num_steps; ++k) h.push_back(double(grid_index(k) - grid_index(k - 1)) * time_step);
+    return h;
+  }
+  /// Time of each knot since knot 0 [s], N + 1 entries.
+  std::vector<double> knot_times() const {
+    std::vector<double> t(static_cast<std::size_t>(num_steps) + 1);
+    for (int k = 0; k <= num_steps; ++k) t[k] = double(grid_index(k)) * time_step;
+    return t;
+  }
   double replan_period = 0.02;   ///< [s] of simulated time (50 Hz)
   /// solver.max_iterations: the Gauss-Newton iterations per replan (walker YAML: mpc.iterations)
   idto::SolverParameters solver;

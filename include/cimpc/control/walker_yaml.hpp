@@ -182,6 +182,10 @@ inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
   // ... 50) and 50 iterations bound one replan to about 0.3 s on one core
   mpc.num_steps = ranged_int(m, "num_steps", mpc.num_steps, 1, 200);
   mpc.time_step = ranged(m, "time_step", mpc.time_step, {0, 1, true});
+  // uneven knots: the reference grid has fine_steps + (N - fine_steps) coarse_stride intervals,
+  // at most 2000 (10x the largest N)
+  mpc.coarse_stride = ranged_int(m, "coarse_stride", mpc.coarse_stride, 1, 10);
+  mpc.fine_steps = ranged_int(m, "fine_steps", mpc.fine_steps, 0, mpc.num_steps);
   const int iterations = ranged_int(m, "iterations", mpc.solver.max_iterations, 1, 50);
   mpc.replan_period = ranged(m, "replan_period", mpc.replan_period, {0, 10, true});
   for (const auto& [key, w] : {std::pair{"Qq", &mpc.Qq}, std::pair{"Qv", &mpc.Qv}, std::pair{"R", &mpc.R}})
@@ -290,7 +294,8 @@ inline control::WalkerParameters read_walker_parameters(
   if (auto n = top.find("pd")) read_pd(n->as_map({"kp", "kd"}), p);
   if (auto n = top.find("mpc")) {
     read_mpc(n->as_map({"num_steps", "time_step", "iterations", "replan_period", "Qq", "Qv", "R",
-                        "Qf_q_scaling", "Qf_v_scaling", "solver", "foothold_patches"}),
+                        "Qf_q_scaling", "Qf_v_scaling", "solver", "foothold_patches", "coarse_stride",
+                        "fine_steps"}),
              p.mpc);
   }
   if (auto n = top.find("conventions")) {

@@ -16,11 +16,14 @@ namespace cimpc::idto {
 
 /// The trajectory optimization problem (docs/method/idto.md#cost):
 ///
-///   min over q_1..q_N   dt sum_{t=0}^{N-1} [ |q_t - qn_t|^2_Qq + |v_t - vn_t|^2_Qv + |tau_t|^2_R ]
+///   min over q_1..q_N   sum_{t=0}^{N-1} h_{t+1} [ |q_t - qn_t|^2_Qq + |v_t - vn_t|^2_Qv + |tau_t|^2_R ]
 ///                       + |q_N - qn_N|^2_Qf_q + |v_N - vn_N|^2_Qf_v
 ///
-/// with q_0 = q_init, v_0 = v_init fixed, v_t = (q_t ⊖ q_{t-1}) / dt, a_t = (v_{t+1} - v_t) / dt
-/// and tau_t = ID(q_{t+1}, v_{t+1}, a_t) including damping and contact.
+/// with q_0 = q_init, v_0 = v_init fixed, v_t = (q_t ⊖ q_{t-1}) / h_t,
+/// a_t = (v_{t+1} - v_t) / h_{t+1} and tau_t = ID(q_{t+1}, v_{t+1}, a_t) including damping and
+/// contact. h_t is the length of the interval [t-1, t]: time_step for every t (the IDTO paper's
+/// uniform grid), or time_steps[t - 1] when that list is given (knots spaced unevenly,
+/// docs/method/idto.md#uneven-knot-spacing).
 ///
 /// Tangent space: "q_t - qn_t" is difference(model, qn_t, q_t), a
 /// vector of size nv, so Qq and Qf_q are given per VELOCITY coordinate (size nv) like Qv, R and
@@ -31,7 +34,10 @@ namespace cimpc::idto {
 template <typename Scalar>
 struct ProblemDefinitionTpl {
   int num_steps = 0;                 ///< N >= 1: knots t = 0..N
-  Scalar time_step = Scalar(0);      ///< dt > 0 [s]
+  Scalar time_step = Scalar(0);      ///< dt > 0 [s]: every interval, unless time_steps is given
+  /// Optional h_1..h_N [s], each > 0: the interval lengths when the knots are not evenly spaced.
+  /// Empty: every interval is time_step. Given: size N, and time_step is not used.
+  std::vector<Scalar> time_steps;
   VectorX<Scalar> q_init;            ///< q_0, size nq (unit quaternions)
   VectorX<Scalar> v_init;            ///< v_0, size nv
   std::vector<VectorX<Scalar>> q_nom;  ///< N + 1 nominal configurations, size nq each
@@ -49,6 +55,22 @@ struct ProblemDefinitionTpl {
   /// Throws DimensionError (sizes vs the model), ConfigError (N < 1, dt <= 0, negative weight,
   /// bad DoF index) or NumericalError (NaN / inf entries); every message names the field.
   void validate(const ModelTpl<Scalar>& model) const;
+
+  /// h_t, the length of the interval from knot t - 1 to knot t (1 <= t <= N) [s].
+  /// Unchecked (the optimizer calls it after validate()).
+  Scalar interval(int t) const { return time_steps.empty() ? time_step : time_steps[t - 1]; }
+  /// Time of knot t since knot 0 [s]: the sum h_1 + ... + h_t.
+  Scalar knot_time(int t) const {
+    CIMPC_CHECK_AS(ConfigError, t >= 0 && t <= num_steps,
+                   "ProblemDefinition::knot_time: knot " << t << " is not in 0.." << num_steps);
+    CIMPC_CHECK_AS(DimensionError, time_steps.empty() || static_cast<int>(time_steps.size()) == num_steps,
+                   "ProblemDefinition: 'time_steps' has " << time_steps.size() << " entries, expected num_steps = "
+                                                          << num_steps);
+    if (time_steps.empty()) return Scalar(t) * time_step;
+    Scalar sum(0);
+    for (int s = 0; s < t; ++s) sum += time_steps[s];
+    return sum;
+  }
 };
 
 using ProblemDefinition = ProblemDefinitionTpl<double>;
@@ -59,13 +81,18 @@ template <typename Scalar>
 void set_linear_nominal(const ModelTpl<Scalar>& model, ProblemDefinitionTpl<Scalar>& problem,
                         ConstRefVectorX<Scalar> q_start, ConstRefVectorX<Scalar> q_end) {
   CIMPC_CHECK_AS(ConfigError, problem.num_steps >= 1, "set_linear_nominal: num_steps must be >= 1");
-  CIMPC_CHECK_AS(ConfigError, problem.time_step > Scalar(0), "set_linear_nominal: time_step must be > 0");
-  const VectorX<Scalar> delta = difference(model, q_start, q_end);
   const int N = problem.num_steps;
+  CIMPC_CHECK_AS(ConfigError, problem.time_steps.empty() || static_cast<int>(problem.time_steps.size()) == N,
+                 "set_linear_nominal: time_steps must be empty or hold num_steps entries");
+  const Scalar horizon = problem.knot_time(N);
+  CIMPC_CHECK_AS(ConfigError, horizon > Scalar(0), "set_linear_nominal: time_step must be > 0");
+  const VectorX<Scalar> delta = difference(model, q_start, q_end);
   problem.q_nom.assign(N + 1, VectorX<Scalar>(model.nq));
-  problem.v_nom.assign(N + 1, delta / (Scalar(N) * problem.time_step));
+  problem.v_nom.assign(N + 1, delta / horizon);
   for (int t = 0; t <= N; ++t) {
-    integrate(model, q_start, VectorX<Scalar>(delta * (Scalar(t) / Scalar(N))), problem.q_nom[t]);
+    // the share of the horizon elapsed at knot t (t / N on an even grid)
+    const Scalar share = problem.time_steps.empty() ? Scalar(t) / Scalar(N) : problem.knot_time(t) / horizon;
+    integrate(model, q_start, VectorX<Scalar>(delta * share), problem.q_nom[t]);
   }
 }
 
@@ -97,11 +124,27 @@ void ProblemDefinitionTpl<Scalar>::validate(const ModelTpl<Scalar>& model) const
     throw ConfigError("ProblemDefinition: 'num_steps' (N) = " + std::to_string(num_steps) +
                       ", must be >= 1");
   }
-  const double dt = cimpc::value_of(time_step);
-  if (!std::isfinite(dt) || dt <= 0.0) {
-    std::ostringstream what;
-    what << "ProblemDefinition: 'time_step' (dt) = " << dt << ", must be > 0 and finite";
-    throw ConfigError(what.str());
+  if (time_steps.empty()) {
+    const double dt = cimpc::value_of(time_step);
+    if (!std::isfinite(dt) || dt <= 0.0) {
+      std::ostringstream what;
+      what << "ProblemDefinition: 'time_step' (dt) = " << dt << ", must be > 0 and finite";
+      throw ConfigError(what.str());
+    }
+  } else {
+    if (static_cast<int>(time_steps.size()) != num_steps) {
+      throw DimensionError("ProblemDefinition: 'time_steps' has " + std::to_string(time_steps.size()) +
+                           " entries, expected num_steps = " + std::to_string(num_steps) +
+                           " (h_1..h_N), or none");
+    }
+    for (int t = 0; t < num_steps; ++t) {
+      const double h = cimpc::value_of(time_steps[t]);
+      if (!std::isfinite(h) || h <= 0.0) {
+        std::ostringstream what;
+        what << "ProblemDefinition: 'time_steps' entry " << t << " = " << h << ", must be > 0 and finite";
+        throw ConfigError(what.str());
+      }
+    }
   }
   check_configuration(model, q_init, "q_init");
   check_vector<Scalar>(v_init, model.nv, "v_init");

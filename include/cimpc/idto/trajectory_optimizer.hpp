@@ -268,7 +268,9 @@ class TrajectoryOptimizerTpl {
   /// Replaces the whole warm start (a copy of an earlier one, or one read from a file); its
   /// sizes, configurations, radius and scale factors are checked.
   void set_warm_start(State& state, const WarmStart& warm_start) const;
-  /// MPC shift by one knot (WarmStart::shift), knot 0 set to q_init. Keeps Delta and D.
+  /// MPC shift by one knot (WarmStart::shift), knot 0 set to q_init. Keeps Delta and D. On an
+  /// uneven grid (ProblemDefinition::time_steps) one knot is not one fixed time: interpolate
+  /// the last plan at the new knot times instead (interpolate_solution with knot times).
   void shift_warm_start(State& state) const;
   /// Resets the trust-region radius and the adaptive scale factors (cold start, same iterate).
   void reset_solver_state(State& state) const;
@@ -308,8 +310,8 @@ class TrajectoryOptimizerTpl {
   State evaluate(const Trajectory& q, bool with_partials) const;
   void allocate(Workspace& ws) const;
   void allocate_values(Values& values) const;
-  // v_t from q_{t-1}, q_t (t >= 1) and the rotation Jacobians
-  void calc_velocity(const VectorX<Scalar>& q_prev, const VectorX<Scalar>& q, VectorX<Scalar>& v,
+  // v_t from q_{t-1}, q_t and h = h_t (t >= 1), and the rotation Jacobians
+  void calc_velocity(const VectorX<Scalar>& q_prev, const VectorX<Scalar>& q, const Scalar& h, VectorX<Scalar>& v,
                      Matrix3<Scalar>* rot_v0, Matrix3<Scalar>* rot_vm) const;
   // tau = ID(q, v, a) + D v - sum J_c^T f; sphere_forces (nspheres) may be null
   void calc_inverse_dynamics(Workspace& ws, const VectorX<Scalar>& q, const VectorX<Scalar>& v,
@@ -377,7 +379,9 @@ class TrajectoryOptimizerTpl {
   int nv_;
   int nu_;
   int nfree_;
-  Scalar dt_;
+  /// h_[t] = h_t, the interval [t-1, t] (t = 1..N), and inv_h_[t] = 1 / h_t; entry 0 unused
+  std::vector<Scalar> h_, inv_h_;
+  Scalar h_min_;  ///< the shortest interval (the round-off level of the trust ratio)
   std::vector<int> free_iv_;  // angular velocity offset of each free joint
   std::vector<int> unactuated_;
 };
@@ -410,6 +414,38 @@ void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scala
   const int k = std::min(static_cast<int>(floor(s)), N - 1);
   const Scalar lambda = s - Scalar(k);
   // tau_out is the tangent-space scratch before it receives tau_k
+  difference(model, solution.q[k], solution.q[k + 1], tau_out);
+  tau_out *= lambda;
+  integrate(model, solution.q[k], tau_out, q_out);
+  v_out = (Scalar(1) - lambda) * solution.v[k] + lambda * solution.v[k + 1];
+  tau_out = solution.tau[k];
+}
+
+/// The same on any grid: knot_times[k] is the time of knot k (knot_times[0] = 0, increasing,
+/// size N + 1; ProblemDefinition::knot_time), `time` in [0, knot_times[N]] (clamped), and
+/// lambda = (time - t_k) / (t_{k+1} - t_k) within the interval [t_k, t_{k+1}] holding `time`.
+/// Does not allocate.
+template <typename Scalar>
+void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scalar>& solution,
+                          const std::vector<Scalar>& knot_times, const Scalar& time,
+                          RefVectorX<Scalar> q_out, RefVectorX<Scalar> v_out, RefVectorX<Scalar> tau_out) {
+  const int N = static_cast<int>(solution.tau.size());
+  CIMPC_CHECK_AS(ConfigError, N >= 1 && static_cast<int>(solution.q.size()) == N + 1 &&
+                  static_cast<int>(solution.v.size()) == N + 1,
+              "interpolate_solution: the solution is empty or inconsistent");
+  CIMPC_CHECK_SIZE(static_cast<int>(knot_times.size()), N + 1, "knot_times");
+  CIMPC_CHECK_SIZE(q_out.size(), model.nq, "q_out");
+  CIMPC_CHECK_SIZE(v_out.size(), model.nv, "v_out");
+  CIMPC_CHECK_SIZE(tau_out.size(), model.nv, "tau_out");
+  for (int k = 0; k < N; ++k) {
+    CIMPC_CHECK_AS(ConfigError, knot_times[k + 1] > knot_times[k],
+                   "interpolate_solution: knot_times must increase (entry " << k + 1 << ")");
+  }
+  const Scalar t = std::clamp(time, knot_times[0], knot_times[N]);
+  // the interval holding t: the last k < N with t_k <= t
+  const int k = static_cast<int>(std::upper_bound(knot_times.begin() + 1, knot_times.end() - 1, t) -
+                                 knot_times.begin()) - 1;
+  const Scalar lambda = (t - knot_times[k]) / (knot_times[k + 1] - knot_times[k]);
   difference(model, solution.q[k], solution.q[k + 1], tau_out);
   tau_out *= lambda;
   integrate(model, solution.q[k], tau_out, q_out);

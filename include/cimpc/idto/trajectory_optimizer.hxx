@@ -86,8 +86,15 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
       nv_(model.nv),
       nu_(0),
       nfree_(0),
-      dt_(problem.time_step) {
+      h_min_(0) {
   problem_.validate(model_);
+  h_.assign(static_cast<std::size_t>(N_) + 1, Scalar(0));
+  inv_h_ = h_;
+  for (int t = 1; t <= N_; ++t) {
+    h_[t] = problem_.interval(t);
+    inv_h_[t] = Scalar(1) / h_[t];
+    h_min_ = t == 1 ? h_[t] : std::min(h_min_, h_[t]);
+  }
   parameters_.validate();
   CIMPC_CHECK_AS(ConfigError, nv_ >= 1, "TrajectoryOptimizer: the model has no degrees of freedom");
   for (int b = 1; b < model_.nbodies; ++b) {
@@ -293,10 +300,11 @@ void TrajectoryOptimizerTpl<Scalar>::reset_solver_state(State& state) const {
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_velocity(const VectorX<Scalar>& q_prev,
-                                                   const VectorX<Scalar>& q, VectorX<Scalar>& v,
+                                                   const VectorX<Scalar>& q, const Scalar& h,
+                                                   VectorX<Scalar>& v,
                                                    Matrix3<Scalar>* rot_v0,
                                                    Matrix3<Scalar>* rot_vm) const {
-  // v_t = (q_t ⊖ q_{t-1}) / dt with the exact log map (docs/method/idto.md#velocity-jacobians)
+  // v_t = (q_t ⊖ q_{t-1}) / h_t with the exact log map (docs/method/idto.md#velocity-jacobians)
   difference(model_, q_prev, q, v);
   for (int j = 0; j < nfree_; ++j) {
     const Vector3<Scalar> phi = v.template segment<3>(free_iv_[j]);
@@ -304,7 +312,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_velocity(const VectorX<Scalar>& q_prev
     if (rot_v0) rot_v0[j] = internal::so3_left_jacobian_inverse<Scalar>(phi);
     if (rot_vm) rot_vm[j] = internal::so3_left_jacobian_inverse<Scalar>(Vector3<Scalar>(-phi));
   }
-  v /= dt_;
+  v /= h;
 }
 
 template <typename Scalar>
@@ -382,11 +390,11 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(Workspace& ws, const Trajectory
   const Problem& p = problem_;
   values.v[0] = p.v_init;
   for (int t = 1; t <= N_; ++t) {
-    calc_velocity(q[t - 1], q[t], values.v[t], nfree_ ? &values.rot_v0[t * nfree_] : nullptr,
+    calc_velocity(q[t - 1], q[t], h_[t], values.v[t], nfree_ ? &values.rot_v0[t * nfree_] : nullptr,
                   nfree_ ? &values.rot_vm[t * nfree_] : nullptr);
   }
   for (int t = 0; t < N_; ++t) {
-    values.a[t] = (values.v[t + 1] - values.v[t]) / dt_;
+    values.a[t] = (values.v[t + 1] - values.v[t]) / h_[t + 1];
     calc_inverse_dynamics(ws, q[t + 1], values.v[t + 1], values.a[t], values.tau[t],
                           nspheres_ ? &values.contact_force[(t + 1) * nspheres_] : nullptr);
   }
@@ -409,7 +417,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(Workspace& ws, const Trajectory
   Scalar cost(0);
   for (int t = 0; t < N_; ++t) {
     ws.w_tmp = values.v[t] - p.v_nom[t];
-    cost += dt_ * ((values.e_q[t].array().square() * p.Qq.array()).sum() +
+    cost += h_[t + 1] * ((values.e_q[t].array().square() * p.Qq.array()).sum() +
                    (ws.w_tmp.array().square() * p.Qv.array()).sum() +
                    (values.tau[t].array().square() * p.R.array()).sum());
   }
@@ -495,11 +503,11 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(Workspace& ws, const
                                                             const Values& values) const {
   // chain rule with one ID derivative at (q_{t+1}, v_{t+1}, a_t)
   // (docs/method/idto.md#analytic-chain-rule):
-  //   T+_t = Dq + (Dv + M/dt) V0_{t+1},  T0_t = (Dv + M/dt) V-_{t+1} - M/dt V0_t,
-  //   T-_t = -M/dt V-_t,  with V0_t = Map(J_l^{-1}) / dt and V-_t = -Map(J_r^{-1}) / dt.
-  const Scalar inv_dt = Scalar(1) / dt_;
+  //   T+_t = Dq + (Dv + M/h_{t+1}) V0_{t+1},  T0_t = (Dv + M/h_{t+1}) V-_{t+1} - M/h_{t+1} V0_t,
+  //   T-_t = -M/h_{t+1} V-_t,  with V0_t = Map(J_l^{-1}) / h_t and V-_t = -Map(J_r^{-1}) / h_t.
   for (int t = 0; t < N_; ++t) {
     const int k = t + 1;
+    const Scalar inv_dt = inv_h_[k];
     compute_rnea_derivatives(model_, ws.data, q[k], values.v[k], values.a[t]);
     ws.Dq = ws.data.dtau_dq;
     ws.Dv = ws.data.dtau_dv;
@@ -512,12 +520,12 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_analytic(Workspace& ws, const
     right_multiply_map(ws.P, inv_dt, rot_at(values.rot_v0, k), ws.T_plus[t], true);
     if (t >= 1) {
       right_multiply_map(ws.P, -inv_dt, rot_at(values.rot_vm, k), ws.T_zero[t], false);
-      right_multiply_map(M, -inv_dt * inv_dt, rot_at(values.rot_v0, t), ws.T_zero[t], true);
+      right_multiply_map(M, -inv_dt * inv_h_[t], rot_at(values.rot_v0, t), ws.T_zero[t], true);
     } else {
       ws.T_zero[t].setZero();
     }
     if (t >= 2) {
-      right_multiply_map(M, inv_dt * inv_dt, rot_at(values.rot_vm, t), ws.T_minus[t], false);
+      right_multiply_map(M, inv_dt * inv_h_[t], rot_at(values.rot_vm, t), ws.T_minus[t], false);
     } else {
       ws.T_minus[t].setZero();
     }
@@ -534,10 +542,10 @@ void TrajectoryOptimizerTpl<Scalar>::calc_tau_local(Workspace& ws, int t,
   if (t == 0) {
     ws.v_a = problem_.v_init;
   } else {
-    calc_velocity(q_prev, q, ws.v_a, nullptr, nullptr);
+    calc_velocity(q_prev, q, h_[t], ws.v_a, nullptr, nullptr);
   }
-  calc_velocity(q, q_next, ws.v_b, nullptr, nullptr);
-  ws.a_tmp = (ws.v_b - ws.v_a) / dt_;
+  calc_velocity(q, q_next, h_[t + 1], ws.v_b, nullptr, nullptr);
+  ws.a_tmp = (ws.v_b - ws.v_a) / h_[t + 1];
   calc_inverse_dynamics(ws, q_next, ws.v_b, ws.a_tmp, tau);
 }
 
@@ -579,7 +587,6 @@ void TrajectoryOptimizerTpl<Scalar>::calc_partials_finite_differences(Workspace&
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& values) const {
   const Problem& p = problem_;
-  const Scalar inv_dt = Scalar(1) / dt_;
   ws.H.set_zero();
   ws.g.setZero();
   // position tracking, knots 1..N: residual e_q[t], Jacobian Map(J_l^{-1}(e))
@@ -588,7 +595,7 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& value
     if (terminal) {
       ws.w_tmp = Scalar(2) * p.Qf_q;
     } else {
-      ws.w_tmp = Scalar(2) * dt_ * p.Qq;
+      ws.w_tmp = Scalar(2) * h_[t + 1] * p.Qq;
     }
     const Matrix3<Scalar>* E = rot_at(values.rot_q, t);
     ws.dv_tmp = ws.w_tmp.cwiseProduct(values.e_q[t]);
@@ -601,8 +608,9 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& value
     if (terminal) {
       ws.w_tmp = Scalar(2) * p.Qf_v;
     } else {
-      ws.w_tmp = Scalar(2) * dt_ * p.Qv;
+      ws.w_tmp = Scalar(2) * h_[t + 1] * p.Qv;
     }
+    const Scalar inv_dt = inv_h_[t];
     ws.dv_tmp = ws.w_tmp.cwiseProduct(values.v[t] - p.v_nom[t]);
     const Matrix3<Scalar>* R0 = rot_at(values.rot_v0, t);
     const Matrix3<Scalar>* Rm = rot_at(values.rot_vm, t);
@@ -618,9 +626,11 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& value
   // U = sqrt(W) [T- T0 T+] (the blocks present at t), the six Hessian blocks of knot t are the
   // lower block triangle of U^T U: one symmetric rank-nv update of a (3 nv)^2 scratch instead
   // of six dense products (C blocks: lower triangle only, mirrored below).
-  ws.w_tmp = Scalar(2) * dt_ * p.R;
-  ws.sqrt_w = ws.w_tmp.cwiseSqrt();
   for (int t = 0; t < N_; ++t) {
+    if (t == 0 || h_[t + 1] != h_[t]) {  // the weight 2 h_{t+1} R and its square root
+      ws.w_tmp = Scalar(2) * h_[t + 1] * p.R;
+      ws.sqrt_w = ws.w_tmp.cwiseSqrt();
+    }
     ws.dv_tmp = ws.w_tmp.cwiseProduct(values.tau[t]);
     const MatrixX<Scalar>& Tp = ws.T_plus[t];
     const MatrixX<Scalar>& T0 = ws.T_zero[t];
@@ -907,7 +917,7 @@ bool TrajectoryOptimizerTpl<Scalar>::trust_region_step(State& state, IterationSt
   calc_values(ws, ws.q_trial, ws.trial_values);
   ws.trial_values.merit = calc_merit(ws.trial_values, ws.lambda);
   const Scalar actual = ws.values.merit - ws.trial_values.merit;
-  internal::TrustStep<Scalar> step = internal::trust_step(actual, predicted, dt_);
+  internal::TrustStep<Scalar> step = internal::trust_step(actual, predicted, h_min_);
   if (!isfinite(ws.trial_values.cost)) step = {-std::numeric_limits<Scalar>::infinity(), false};
   it.trust_ratio = step.rho;
   it.step_norm = ws.dq.norm();
@@ -1006,7 +1016,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_gradient_and_hessian(const Trajectory&
 
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX<Scalar>& r) const {
-  // sqrt(2 dt Q) blocks for t = 0..N-1, then the terminal ones
+  // sqrt(2 h_{t+1} Q) blocks for t = 0..N-1, then the terminal ones
   using std::sqrt;
   const State scratch = evaluate(q, false);
   const Values& values = scratch.workspace_.values;
@@ -1017,8 +1027,8 @@ void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX
     r.segment(row, nv_) = (factor * w).cwiseSqrt().cwiseProduct(x);
     row += nv_;
   };
-  const Scalar running = Scalar(2) * dt_;
   for (int t = 0; t < N_; ++t) {
+    const Scalar running = Scalar(2) * h_[t + 1];
     put(values.e_q[t], p.Qq, running);
     put(VectorX<Scalar>(values.v[t] - p.v_nom[t]), p.Qv, running);
     put(values.tau[t], p.R, running);
