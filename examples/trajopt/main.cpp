@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     cimpc::io::solve_trajopt(config, solution, stats);
     // an earlier run's report must not sit next to this run's files
     std::filesystem::remove(out_dir + "/report.html");
-    cimpc::io::write_trajopt_output(out_dir, config.model, config.problem.time_step, solution,
+    cimpc::io::write_trajopt_output(out_dir, config.model, config.problem.knot_times(), solution,
                                     stats);
     cimpc::io::ReportOptions report;
     report.bundle_path = CIMPC_REPORT_JS;
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     const bool with_report = std::filesystem::exists(report.bundle_path);
     if (with_report) {
       cimpc::io::write_trajopt_report_html(out_dir + "/report.html", config.model, config.environment,
-                                           config.problem.time_step, solution, stats, report);
+                                           config.problem.knot_times(), solution, stats, report);
     } else {
       std::cerr << "cimpc-trajopt: WARNING: no report.html: the page bundle " << CIMPC_REPORT_JS
                 << " is missing (bash tools/report/build.sh; needs node and npm)\n";

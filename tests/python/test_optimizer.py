@@ -112,7 +112,7 @@ def test_solve_releases_the_gil():
     assert ticks > 1000, f"the main thread ran only {ticks} times during the solve"
 
 
-def test_uneven_knots_equal_the_even_grid_when_all_equal_and_differ_otherwise():
+def test_uneven_knots_equal_the_even_grid_when_all_equal_and_differ_otherwise(tmp_path):
     config = cimpc.load_trajopt(PENDULUM)
     parameters = cimpc.SolverParameters()
     parameters.max_iterations = 10
@@ -129,6 +129,10 @@ def test_uneven_knots_equal_the_even_grid_when_all_equal_and_differ_otherwise():
     assert solution.q.shape == (41, 1)
     assert solution.stats["final_cost"] < solution.stats["initial_cost"]
     assert not np.array_equal(solution.q, even.q)
+    solution.write(str(tmp_path), config.model, uneven)  # the time column at the knots' times
+    times = np.loadtxt(tmp_path / "q.csv", delimiter=",", skiprows=1)[:, 0]
+    np.testing.assert_allclose(times, [uneven.knot_time(k) for k in range(41)], rtol=0, atol=0)
+    assert times[21] - times[20] == pytest.approx(0.075)
     uneven.time_steps = [0.05] * 39
     with pytest.raises(cimpc.DimensionError, match="time_steps"):
         cimpc.TrajectoryOptimizer(config.model, uneven, parameters)

@@ -319,7 +319,7 @@ TEST_CASE("report: the pages work in headless Chromium", "[report][optional]") {
   io::solve_trajopt(config, solution, stats);
   options.title = "cimpc report test: hopper";
   const fs::path trajopt_page = dir / "trajopt_report.html";
-  io::write_trajopt_report_html(trajopt_page.string(), config.model, config.environment, config.problem.time_step,
+  io::write_trajopt_report_html(trajopt_page.string(), config.model, config.environment, config.problem.knot_times(),
                                 solution, stats, options);
   run_browser_test(trajopt_page);
 }

@@ -108,7 +108,11 @@ TEST_CASE("problem files: bad input is named with its line", "[trajopt][yaml]") 
   CHECK_THAT(error_of(pendulum_with("  Qv: 0.1", "  Qvv: 0.1")),
              Contains("test.yaml:13: unknown key 'Qvv' in 'problem' (expected one of: N, dt,"));
   CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "")),
-             Contains("missing required key 'dt' in 'problem'"));
+             Contains("'problem' needs either 'dt' (every interval) or 'time_steps' (N intervals), not both"));
+  CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  dt: 0.05\n  time_steps: 0.05\n")),
+             Contains("needs either 'dt' (every interval) or 'time_steps' (N intervals), not both"));
+  CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  time_steps: [0.05, 0.05]\n")),
+             Contains("'problem.time_steps' has 2 entries, expected 40"));
   CHECK_THAT(error_of(pendulum_with("q_init: [0.0]", "q_init: [0.0, 1.0]")),
              Contains("test.yaml:7: 'problem.q_init' has 2 entries, expected 1"));
   CHECK_THAT(error_of(pendulum_with("  R: 5.0", "  R: .nan")),
@@ -216,6 +220,46 @@ TEST_CASE("environment YAML: read, round trip, errors", "[trajopt][yaml][environ
   CHECK_THAT(env_error("spheres:\n  - {center: [0, 0, 0], radius: 0}\n"),
              Contains("'spheres[0].radius' must be > 0"));
   CHECK_THAT(env_error("cylinders: []\n"), Contains("unknown key 'cylinders' at the top level"));
+}
+
+TEST_CASE("problem files: uneven knots from time_steps, in the output's time column", "[trajopt][yaml]") {
+  // 20 intervals of 0.025 s, then 20 of 0.075 s: the pendulum's 2 s, fine then coarse
+  std::string list = "[";
+  for (int t = 0; t < 40; ++t) list += std::string(t ? ", " : "") + (t < 20 ? "0.025" : "0.075");
+  list += "]";
+  const io::TrajoptConfig config = trajopt_from(pendulum_with("  dt: 0.05\n", "  time_steps: " + list + "\n"));
+  REQUIRE(config.problem.time_steps.size() == 40);
+  CHECK(config.problem.time_steps[19] == 0.025);
+  CHECK(config.problem.time_steps[20] == 0.075);
+  const std::vector<double> times = config.problem.knot_times();
+  CHECK(times.back() == Approx(2.0));
+  std::string bad = list;
+  bad.replace(1, 5, "-0.01");
+  CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  time_steps: " + bad + "\n")),
+             Contains("'problem.time_steps' entry 0 must be in (0, 10] s, got -0.01"));
+
+  io::TrajoptConfig solved = config;
+  solved.solver.max_iterations = 5;
+  idto::Solution solution;
+  idto::SolverStats stats;
+  io::solve_trajopt(solved, solution, stats);
+  const std::string dir = (std::filesystem::temp_directory_path() / "cimpc_trajopt_test_uneven").string();
+  std::filesystem::remove_all(dir);
+  io::write_trajopt_output(dir, solved.model, times, solution, stats);
+  std::ifstream q_csv(dir + "/q.csv");
+  std::string line;
+  std::vector<double> column;
+  std::getline(q_csv, line);  // header
+  while (std::getline(q_csv, line)) column.push_back(std::stod(line.substr(0, line.find(','))));
+  REQUIRE(column.size() == 41);
+  CHECK(column[20] == times[20]);  // 0.5 s
+  CHECK(column[21] - column[20] == Approx(0.075));
+  CHECK(column.back() == times.back());
+  // one time per knot, or nothing is written
+  std::filesystem::remove_all(dir);
+  CHECK_THROWS_AS(io::write_trajopt_output(dir, solved.model, std::vector<double>(40, 0.0), solution, stats),
+                  DimensionError);
+  CHECK_FALSE(std::filesystem::exists(dir + "/q.csv"));
 }
 
 TEST_CASE("pendulum example swings up, output files are written and parse", "[trajopt][examples]") {

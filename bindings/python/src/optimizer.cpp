@@ -237,7 +237,12 @@ void bind_optimizer(py::module_& m) {
              io::write_trajopt_output(out_dir, model, time_step, r.solution, r.stats);
            },
            "out_dir"_a, "model"_a, "time_step"_a,
-           "Writes q.csv, v.csv, tau.csv, contact_forces.csv and stats.json as cimpc-trajopt does.");
+           "Writes q.csv, v.csv, tau.csv, contact_forces.csv and stats.json as cimpc-trajopt does.")
+      .def("write", [](const TrajectoryResult& r, const std::string& out_dir, const Model& model, const Problem& problem) {
+             io::write_trajopt_output(out_dir, model, problem.knot_times(), r.solution, r.stats);
+           },
+           "out_dir"_a, "model"_a, "problem"_a,
+           "The same with the time column of the problem's knots (uneven knots included).");
 
   using WarmStart = idto::WarmStart;
   py::class_<WarmStart>(m, "WarmStart", "What one solve hands the next: iterate, trust-region radius, scale factors.")

@@ -71,6 +71,12 @@ struct ProblemDefinitionTpl {
     for (int s = 0; s < t; ++s) sum += time_steps[s];
     return sum;
   }
+  /// knot_time(t) for t = 0..N (what the outputs print in their time column).
+  std::vector<Scalar> knot_times() const {
+    std::vector<Scalar> times(static_cast<std::size_t>(num_steps) + 1, Scalar(0));
+    for (int t = 0; t <= num_steps; ++t) times[t] = knot_time(t);
+    return times;
+  }
 };
 
 using ProblemDefinition = ProblemDefinitionTpl<double>;

@@ -326,22 +326,35 @@ inline std::string make_report_html(const nlohmann::json& report, const ReportOp
   return html;
 }
 
-/// The report data of a solved trajectory: the knots as replay frames (t_k = k dt) and the
-/// plots: cost, gradient norm, constraint violation and trust-region radius per iteration,
-/// and per knot the contact force on each sphere and the joint torques.
-inline nlohmann::json trajopt_report_json(const Model& model, const Environment& environment, double time_step,
-                                          const idto::Solution& solution, const idto::SolverStats& stats,
-                                          const ReportOptions& options = {}) {
+/// The report data of a solved trajectory: the knots as replay frames at their times
+/// t = knot_times (idto::ProblemDefinition::knot_times()) and the plots: cost, gradient norm,
+/// constraint violation and trust-region radius per iteration, and per knot the contact force
+/// on each sphere and the joint torques.
+inline nlohmann::json trajopt_report_json(const Model& model, const Environment& environment,
+                                          const std::vector<double>& knot_times, const idto::Solution& solution,
+                                          const idto::SolverStats& stats, const ReportOptions& options = {}) {
   using internal::report::fixed;
   using internal::report::plot;
   using internal::report::series;
-  if (!(time_step > 0) || !std::isfinite(time_step)) throw ConfigError("report: time_step must be > 0");
   if (solution.q.empty()) throw ConfigError("report: the solution has no knots");
   const int d = options.decimals;
   const int ns = static_cast<int>(model.contact_spheres.size());
   const std::size_t knots = solution.q.size();
-  std::vector<double> t(knots);
-  for (std::size_t k = 0; k < knots; ++k) t[k] = static_cast<double>(k) * time_step;
+  CIMPC_CHECK_SIZE(knot_times.size(), knots, "report: knot_times (one per knot)");
+  for (std::size_t k = 0; k < knots; ++k) {
+    if (!std::isfinite(knot_times[k]) || (k > 0 && !(knot_times[k] > knot_times[k - 1])))
+      throw ConfigError("report: knot_times must be finite and increasing (entry " + std::to_string(k) + ")");
+  }
+  const std::vector<double>& t = knot_times;
+  // "26 at 0.020 s" on an even grid, "26 over 1.280 s" otherwise
+  bool even = true;
+  for (std::size_t k = 1; k < knots; ++k) {
+    const double h = t[k] - t[k - 1], h1 = t[1] - t[0];
+    if (std::abs(h - h1) > 1e-9 * std::max(1.0, std::abs(h1))) even = false;
+  }
+  const std::string knots_text = std::to_string(knots) +
+                                 (even && knots > 1 ? " at " + fixed(t[1] - t[0], 3) + " s"
+                                                    : " over " + fixed(t.back() - t.front(), 3) + " s");
   std::vector<std::vector<Eigen::Vector3d>> forces(knots, std::vector<Eigen::Vector3d>(ns, Eigen::Vector3d::Zero()));
   if (!solution.contact_forces.empty()) {
     if (solution.contact_forces.size() != knots)
@@ -363,7 +376,7 @@ inline nlohmann::json trajopt_report_json(const Model& model, const Environment&
       {"cost", fixed(stats.initial_cost, 4) + " -> " + fixed(stats.final_cost, 4)},
       {"max constraint violation", fixed(stats.max_constraint_violation, 6)},
       {"solve time", fixed(stats.solve_time_ms, 1) + " ms"},
-      {"knots", std::to_string(knots) + " at " + fixed(time_step, 3) + " s"},
+      {"knots", knots_text},
   });
 
   nlohmann::json plots = nlohmann::json::array();
@@ -415,11 +428,21 @@ inline nlohmann::json trajopt_report_json(const Model& model, const Environment&
   return report;
 }
 
+/// The same on an even grid: knot k at k time_step.
+inline nlohmann::json trajopt_report_json(const Model& model, const Environment& environment, double time_step,
+                                          const idto::Solution& solution, const idto::SolverStats& stats,
+                                          const ReportOptions& options = {}) {
+  if (!(time_step > 0) || !std::isfinite(time_step)) throw ConfigError("report: time_step must be > 0");
+  std::vector<double> t(solution.q.size());
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<double>(k) * time_step;
+  return trajopt_report_json(model, environment, t, solution, stats, options);
+}
+
 /// Writes report.html for a solved trajectory (trajopt_report_json + make_report_html).
 inline void write_trajopt_report_html(const std::string& path, const Model& model, const Environment& environment,
-                                      double time_step, const idto::Solution& solution,
+                                      const std::vector<double>& knot_times, const idto::Solution& solution,
                                       const idto::SolverStats& stats, const ReportOptions& options = {}) {
-  const nlohmann::json report = trajopt_report_json(model, environment, time_step, solution, stats, options);
+  const nlohmann::json report = trajopt_report_json(model, environment, knot_times, solution, stats, options);
   io::write_file_atomically(path, make_report_html(report, options));
 }
 

@@ -63,14 +63,15 @@ inline std::string number(double x) {
   return buffer;
 }
 
+// rows[t] at times[t] (times has at least rows.size() entries)
 inline std::string csv_text(const std::vector<std::string>& header, const std::vector<Eigen::VectorXd>& rows,
-                            double dt) {
+                            const std::vector<double>& times) {
   std::ostringstream out;
   out << "t";
   for (const auto& name : header) out << "," << ::cimpc::io::csv_field(name);
   out << "\n";
   for (std::size_t t = 0; t < rows.size(); ++t) {
-    out << number(static_cast<double>(t) * dt);
+    out << number(times[t]);
     for (Eigen::Index i = 0; i < rows[t].size(); ++i) out << "," << number(rows[t][i]);
     out << "\n";
   }
@@ -81,11 +82,14 @@ inline std::string csv_text(const std::vector<std::string>& header, const std::v
 
 namespace cimpc::io {
 
-/// Writes the files listed above into `dir` (created if needed).
-/// @throws cimpc::Error when a file cannot be written
-inline void write_trajopt_output(const std::string& dir, const Model& model, double time_step,
+/// Writes the files listed above into `dir` (created if needed); the time column of knot k is
+/// knot_times[k] (idto::ProblemDefinition::knot_times(), N + 1 entries).
+/// @throws cimpc::Error when a file cannot be written, DimensionError when knot_times does not
+///         have one entry per knot
+inline void write_trajopt_output(const std::string& dir, const Model& model, const std::vector<double>& knot_times,
                                  const idto::Solution& solution, const idto::SolverStats& stats) {
   namespace out = cimpc::io::internal::trajopt_output;
+  CIMPC_CHECK_SIZE(knot_times.size(), solution.q.size(), "knot_times (one per knot)");
   const std::filesystem::path folder(dir);
   std::error_code error;
   std::filesystem::create_directories(folder, error);
@@ -93,9 +97,9 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
 
   // every file's text first; then all of them written whole, or none (docs/reliability.md)
   std::vector<std::pair<std::string, std::string>> files;
-  files.emplace_back("q.csv", out::csv_text(coordinate_names(model, true), solution.q, time_step));
-  files.emplace_back("v.csv", out::csv_text(coordinate_names(model, false), solution.v, time_step));
-  files.emplace_back("tau.csv", out::csv_text(coordinate_names(model, false), solution.tau, time_step));
+  files.emplace_back("q.csv", out::csv_text(coordinate_names(model, true), solution.q, knot_times));
+  files.emplace_back("v.csv", out::csv_text(coordinate_names(model, false), solution.v, knot_times));
+  files.emplace_back("tau.csv", out::csv_text(coordinate_names(model, false), solution.tau, knot_times));
   if (!solution.contact_forces.empty() && !model.contact_spheres.empty()) {
     std::vector<std::string> header;
     for (const auto& sphere : model.contact_spheres) {
@@ -107,7 +111,8 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
       for (std::size_t s = 0; s < knot.size(); ++s) row.segment<3>(3 * s) = knot[s];
       rows.push_back(row);
     }
-    files.emplace_back("contact_forces.csv", out::csv_text(header, rows, time_step));
+    CIMPC_CHECK_SIZE(rows.size(), knot_times.size(), "contact_forces (one row per knot)");
+    files.emplace_back("contact_forces.csv", out::csv_text(header, rows, knot_times));
   }
 
   // stats.json through the one JSON writer (nlohmann): a non-finite number is written as null
@@ -154,6 +159,14 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, dou
     for (std::size_t i = 0; i < written; ++i) std::filesystem::remove(folder / files[i].first, ignored);
     throw;
   }
+}
+
+/// The same on an even grid: knot k at k time_step.
+inline void write_trajopt_output(const std::string& dir, const Model& model, double time_step,
+                                 const idto::Solution& solution, const idto::SolverStats& stats) {
+  std::vector<double> times(solution.q.size());
+  for (std::size_t k = 0; k < times.size(); ++k) times[k] = static_cast<double>(k) * time_step;
+  write_trajopt_output(dir, model, times, solution, stats);
 }
 
 }  // namespace cimpc::io

@@ -144,11 +144,23 @@ inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefi
   p.num_steps = m.get<int>("N");
   if (p.num_steps < 1 || p.num_steps > 100000)
     m.fail("N", "must be in [1, 100000], got " + std::to_string(p.num_steps) + " (memory grows with N)");
-  p.time_step = m.get<double>("dt");
-  if (!(p.time_step > 0.0 && p.time_step <= 10.0)) {
-    std::ostringstream msg;
-    msg << "must be in (0, 10] s, got " << p.time_step;
-    m.fail("dt", msg.str());
+  // the knots' spacing: dt for every interval, or time_steps h_1..h_N (uneven knots)
+  if (m.has("dt") == m.has("time_steps"))
+    m.node().fail("needs either 'dt' (every interval) or 'time_steps' (N intervals), not both");
+  const auto check_interval = [&](double h, const char* key, const std::string& what) {
+    if (!(h > 0.0 && h <= 10.0)) {
+      std::ostringstream msg;
+      msg << what << "must be in (0, 10] s, got " << h;
+      m.fail(key, msg.str());
+    }
+  };
+  if (m.has("dt")) {
+    p.time_step = m.get<double>("dt");
+    check_interval(p.time_step, "dt", "");
+  } else {
+    const Eigen::VectorXd h = m.get_vector("time_steps", p.num_steps);
+    p.time_steps.assign(h.data(), h.data() + h.size());
+    for (int t = 0; t < p.num_steps; ++t) check_interval(h[t], "time_steps", "entry " + std::to_string(t) + " ");
   }
   p.q_init = read_configuration(model, m.at("q_init"));
   p.v_init = m.has("v_init") ? m.get_vector("v_init", model.nv) : Eigen::VectorXd::Zero(model.nv);
@@ -241,7 +253,7 @@ inline TrajoptConfig read_trajopt(const YamlNode& root) {
       config.environment = read_environment(*env);
     }
   }
-  read_problem(top.get_map("problem", {"N", "dt", "q_init", "v_init", "nominal", "Qq", "Qv", "R",
+  read_problem(top.get_map("problem", {"N", "dt", "time_steps", "q_init", "v_init", "nominal", "Qq", "Qv", "R",
                                        "Qf_q", "Qf_v", "unactuated_dofs"}),
                config.model, config.problem);
   if (auto solver = top.find("solver")) read_solver_parameters(*solver, config.solver);
