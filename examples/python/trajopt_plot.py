@@ -31,8 +31,8 @@ def main():
     print(f"{args.problem}: {solution.status} after {stats['num_iterations']} iterations, "
           f"cost {stats['initial_cost']:.4g} -> {stats['final_cost']:.4g}, {stats['solve_time_ms']:.1f} ms")
 
-    dt = config.problem.time_step
-    t = dt * np.arange(solution.q.shape[0])
+    problem = config.problem  # the knots' times: k dt, or the sums of time_steps (uneven knots)
+    t = np.array([problem.knot_time(k) for k in range(solution.q.shape[0])])
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=False)
     for i in range(solution.q.shape[1]):
         axes[0].plot(t, solution.q[:, i], label=f"q[{i}]")

@@ -444,6 +444,16 @@ TEST_CASE("closed loop: the MPC's knots spaced unevenly", "[closed_loop][mpc][un
   CHECK(h.front() == Approx(0.02));
   CHECK(h.back() == Approx(0.06));
   CHECK(m.knot_times().back() == Approx(12 * 0.02 + 13 * 0.06));
+  // a reference on the 0.02 s grid read at the knots: knot k is grid entry grid_index(k)
+  std::vector<Eigen::VectorXd> grid(52), knots;
+  for (int i = 0; i <= 51; ++i) grid[i] = Eigen::VectorXd::Constant(1, i);
+  m.sample_at_knots(grid, knots);
+  REQUIRE(knots.size() == 26);
+  CHECK(knots[12][0] == 12);
+  CHECK(knots[13][0] == 15);
+  CHECK(knots[25][0] == 51);
+  grid.pop_back();
+  CHECK_THROWS_AS(m.sample_at_knots(grid, knots), DimensionError);
   // the reference is planned on the 0.02 s grid over the whole horizon
   const hlip::ReferenceGeneratorParameters r = control::MpcController::reference_parameters(params, false);
   CHECK(r.options.num_intervals == 51);
@@ -473,7 +483,12 @@ TEST_CASE("closed loop: the MPC's knots spaced unevenly", "[closed_loop][mpc][un
   // settings out of range are refused by name
   m.fine_steps = -1;
   CHECK_THROWS_WITH(control::MpcController(biped, Environment::flat_ground(), params, false),
-                    Catch::Contains("mpc.fine_steps must be >= 0, got -1"));
+                    Catch::Contains("mpc.fine_steps must be in [0, num_steps = 25], got -1"));
+  m.fine_steps = 26;
+  CHECK_THROWS_WITH(m.validate_knots(), Catch::Contains("got 26"));
+  m.fine_steps = 12;
+  m.coarse_stride = 11;
+  CHECK_THROWS_WITH(m.validate_knots(), Catch::Contains("mpc.coarse_stride must be in [1, 10], got 11"));
 }
 
 TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop][faults]") {

@@ -414,6 +414,11 @@ TEST_CASE("on an uneven grid the plan is interpolated within the interval holdin
                     Catch::Contains("knot_times must increase (entry 2)"));
   times.pop_back();
   CHECK_THROWS_AS(idto::interpolate_solution(model, solution, times, 0.0, q, v, tau), DimensionError);
+  times = p.knot_times();
+  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, times, std::nan(""), q, v, tau), NumericalError);
+  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, 0.05, std::nan(""), q, v, tau), NumericalError);
+  // a shift by one knot is no fixed time on this grid
+  CHECK_THROWS_WITH(opt.shift_warm_start(opt_state), Catch::Contains("the knots are spaced unevenly"));
 }
 
 TEST_CASE("the warm start is a value: copied, restored and replayed bit for bit", "[idto][mpc]") {

@@ -108,9 +108,9 @@ TEST_CASE("problem files: bad input is named with its line", "[trajopt][yaml]") 
   CHECK_THAT(error_of(pendulum_with("  Qv: 0.1", "  Qvv: 0.1")),
              Contains("test.yaml:13: unknown key 'Qvv' in 'problem' (expected one of: N, dt,"));
   CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "")),
-             Contains("'problem' needs either 'dt' (every interval) or 'time_steps' (N intervals), not both"));
+             Contains("'problem' needs 'dt' (every interval) or 'time_steps' (N intervals)"));
   CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  dt: 0.05\n  time_steps: 0.05\n")),
-             Contains("needs either 'dt' (every interval) or 'time_steps' (N intervals), not both"));
+             Contains("'problem' has both 'dt' and 'time_steps': give one of them"));
   CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  time_steps: [0.05, 0.05]\n")),
              Contains("'problem.time_steps' has 2 entries, expected 40"));
   CHECK_THAT(error_of(pendulum_with("q_init: [0.0]", "q_init: [0.0, 1.0]")),
@@ -260,6 +260,8 @@ TEST_CASE("problem files: uneven knots from time_steps, in the output's time col
   CHECK_THROWS_AS(io::write_trajopt_output(dir, solved.model, std::vector<double>(40, 0.0), solution, stats),
                   DimensionError);
   CHECK_FALSE(std::filesystem::exists(dir + "/q.csv"));
+  // the even-grid writer needs a time step: an uneven problem's time_step is not one
+  CHECK_THROWS_AS(io::write_trajopt_output(dir, solved.model, solved.problem.time_step, solution, stats), ConfigError);
 }
 
 TEST_CASE("pendulum example swings up, output files are written and parse", "[trajopt][examples]") {

@@ -128,12 +128,8 @@ class MpcController final : public WalkingController {
     const std::vector<Eigen::VectorXd>* q_nom = &q_grid;
     const std::vector<Eigen::VectorXd>* v_nom = &v_grid;
     if (mpc_.uneven()) {
-      q_knots_.resize(N + 1);
-      v_knots_.resize(N + 1);
-      for (int k = 0; k <= N; ++k) {
-        q_knots_[k] = q_grid[mpc_.grid_index(k)];
-        v_knots_[k] = v_grid[mpc_.grid_index(k)];
-      }
+      mpc_.sample_at_knots(q_grid, q_knots_);
+      mpc_.sample_at_knots(v_grid, v_knots_);
       q_nom = &q_knots_;
       v_nom = &v_knots_;
     }

@@ -9,6 +9,7 @@
 #include <vector>
 #include <Eigen/Core>
 
+#include "cimpc/core/assert.hpp"
 #include "cimpc/core/exceptions.hpp"
 #include "cimpc/hlip/conventions.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
@@ -72,8 +73,19 @@ struct MpcParameters {
   void validate_knots() const {
     if (num_steps < 1) throw ConfigError("mpc.num_steps must be >= 1, got " + std::to_string(num_steps));
     if (!(std::isfinite(time_step) && time_step > 0)) throw ConfigError("mpc.time_step must be finite and > 0");
-    if (coarse_stride < 1) throw ConfigError("mpc.coarse_stride must be >= 1, got " + std::to_string(coarse_stride));
-    if (fine_steps < 0) throw ConfigError("mpc.fine_steps must be >= 0, got " + std::to_string(fine_steps));
+    // the YAML reader's ranges: the reference grid stays below 10 N + 1 knots
+    if (coarse_stride < 1 || coarse_stride > 10)
+      throw ConfigError("mpc.coarse_stride must be in [1, 10], got " + std::to_string(coarse_stride));
+    if (fine_steps < 0 || fine_steps > num_steps)
+      throw ConfigError("mpc.fine_steps must be in [0, num_steps = " + std::to_string(num_steps) + "], got " +
+                        std::to_string(fine_steps));
+  }
+  /// out[k] = grid[grid_index(k)], k = 0..N: a reference on the time_step grid read at the knots.
+  /// @throws DimensionError unless grid has grid_intervals() + 1 entries
+  void sample_at_knots(const std::vector<Eigen::VectorXd>& grid, std::vector<Eigen::VectorXd>& out) const {
+    CIMPC_CHECK_SIZE(grid.size(), grid_intervals() + 1, "the reference on the time_step grid");
+    out.resize(static_cast<std::size_t>(num_steps) + 1);
+    for (int k = 0; k <= num_steps; ++k) out[k] = grid[grid_index(k)];
   }
   /// Index on the time_step grid of knot k (k itself on an even grid).
   int grid_index(int k) const { return k <= fine_steps || !uneven() ? k : fine_steps + (k - fine_steps) * coarse_stride; }

@@ -71,10 +71,14 @@ struct ProblemDefinitionTpl {
     for (int s = 0; s < t; ++s) sum += time_steps[s];
     return sum;
   }
-  /// knot_time(t) for t = 0..N (what the outputs print in their time column).
+  /// knot_time(t) for t = 0..N (what the outputs print in their time column), in O(N).
   std::vector<Scalar> knot_times() const {
+    (void)knot_time(0);  // the size check
     std::vector<Scalar> times(static_cast<std::size_t>(num_steps) + 1, Scalar(0));
-    for (int t = 0; t <= num_steps; ++t) times[t] = knot_time(t);
+    for (int t = 1; t <= num_steps; ++t) {
+      // the same sums as knot_time(t), added in the same order
+      times[t] = time_steps.empty() ? Scalar(t) * time_step : Scalar(times[t - 1] + time_steps[t - 1]);
+    }
     return times;
   }
 };
@@ -90,14 +94,15 @@ void set_linear_nominal(const ModelTpl<Scalar>& model, ProblemDefinitionTpl<Scal
   const int N = problem.num_steps;
   CIMPC_CHECK_AS(ConfigError, problem.time_steps.empty() || static_cast<int>(problem.time_steps.size()) == N,
                  "set_linear_nominal: time_steps must be empty or hold num_steps entries");
-  const Scalar horizon = problem.knot_time(N);
+  const std::vector<Scalar> times = problem.knot_times();
+  const Scalar horizon = times[N];
   CIMPC_CHECK_AS(ConfigError, horizon > Scalar(0), "set_linear_nominal: time_step must be > 0");
   const VectorX<Scalar> delta = difference(model, q_start, q_end);
   problem.q_nom.assign(N + 1, VectorX<Scalar>(model.nq));
   problem.v_nom.assign(N + 1, delta / horizon);
   for (int t = 0; t <= N; ++t) {
     // the share of the horizon elapsed at knot t (t / N on an even grid)
-    const Scalar share = problem.time_steps.empty() ? Scalar(t) / Scalar(N) : problem.knot_time(t) / horizon;
+    const Scalar share = problem.time_steps.empty() ? Scalar(t) / Scalar(N) : times[t] / horizon;
     integrate(model, q_start, VectorX<Scalar>(delta * share), problem.q_nom[t]);
   }
 }

@@ -268,9 +268,10 @@ class TrajectoryOptimizerTpl {
   /// Replaces the whole warm start (a copy of an earlier one, or one read from a file); its
   /// sizes, configurations, radius and scale factors are checked.
   void set_warm_start(State& state, const WarmStart& warm_start) const;
-  /// MPC shift by one knot (WarmStart::shift), knot 0 set to q_init. Keeps Delta and D. On an
-  /// uneven grid (ProblemDefinition::time_steps) one knot is not one fixed time: interpolate
-  /// the last plan at the new knot times instead (interpolate_solution with knot times).
+  /// MPC shift by one knot (WarmStart::shift), knot 0 set to q_init. Keeps Delta and D.
+  /// @throws ConfigError on an uneven grid (ProblemDefinition::time_steps), where one knot is no
+  ///         fixed time: interpolate the last plan at the new knot times instead
+  ///         (interpolate_solution with knot times) and set_initial_guess.
   void shift_warm_start(State& state) const;
   /// Resets the trust-region radius and the adaptive scale factors (cold start, same iterate).
   void reset_solver_state(State& state) const;
@@ -407,6 +408,7 @@ void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scala
                   static_cast<int>(solution.v.size()) == N + 1,
               "interpolate_solution: the solution is empty or inconsistent");
   CIMPC_CHECK_AS(ConfigError, time_step > Scalar(0), "interpolate_solution: time_step must be > 0");
+  CIMPC_CHECK_AS(NumericalError, std::isfinite(value_of(time)), "interpolate_solution: the time is not finite");
   CIMPC_CHECK_SIZE(q_out.size(), model.nq, "q_out");
   CIMPC_CHECK_SIZE(v_out.size(), model.nv, "v_out");
   CIMPC_CHECK_SIZE(tau_out.size(), model.nv, "tau_out");
@@ -441,6 +443,7 @@ void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scala
     CIMPC_CHECK_AS(ConfigError, knot_times[k + 1] > knot_times[k],
                    "interpolate_solution: knot_times must increase (entry " << k + 1 << ")");
   }
+  CIMPC_CHECK_AS(NumericalError, std::isfinite(value_of(time)), "interpolate_solution: the time is not finite");
   const Scalar t = std::clamp(time, knot_times[0], knot_times[N]);
   // the interval holding t: the last k < N with t_k <= t
   const int k = static_cast<int>(std::upper_bound(knot_times.begin() + 1, knot_times.end() - 1, t) -

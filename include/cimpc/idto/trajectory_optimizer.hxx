@@ -285,6 +285,11 @@ void TrajectoryOptimizerTpl<Scalar>::set_warm_start(State& state,
 template <typename Scalar>
 void TrajectoryOptimizerTpl<Scalar>::shift_warm_start(State& state) const {
   check_state(state);
+  for (int t = 2; t <= N_; ++t) {
+    CIMPC_CHECK_AS(ConfigError, h_[t] == h_[1],
+                   "TrajectoryOptimizer::shift_warm_start: the knots are spaced unevenly, so a shift by one "
+                   "knot is no fixed time; interpolate the last plan at the new knot times instead");
+  }
   state.warm_start_.shift();
   state.warm_start_.q[0] = problem_.q_init;
 }

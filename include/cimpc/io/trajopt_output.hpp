@@ -164,6 +164,8 @@ inline void write_trajopt_output(const std::string& dir, const Model& model, con
 /// The same on an even grid: knot k at k time_step.
 inline void write_trajopt_output(const std::string& dir, const Model& model, double time_step,
                                  const idto::Solution& solution, const idto::SolverStats& stats) {
+  if (!(time_step > 0) || !std::isfinite(time_step))
+    throw ConfigError("write_trajopt_output: time_step must be > 0 and finite (an uneven grid: give the knot times)");
   std::vector<double> times(solution.q.size());
   for (std::size_t k = 0; k < times.size(); ++k) times[k] = static_cast<double>(k) * time_step;
   write_trajopt_output(dir, model, times, solution, stats);

@@ -145,8 +145,10 @@ inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefi
   if (p.num_steps < 1 || p.num_steps > 100000)
     m.fail("N", "must be in [1, 100000], got " + std::to_string(p.num_steps) + " (memory grows with N)");
   // the knots' spacing: dt for every interval, or time_steps h_1..h_N (uneven knots)
-  if (m.has("dt") == m.has("time_steps"))
-    m.node().fail("needs either 'dt' (every interval) or 'time_steps' (N intervals), not both");
+  if (!m.has("dt") && !m.has("time_steps"))
+    m.node().fail("needs 'dt' (every interval) or 'time_steps' (N intervals)");
+  if (m.has("dt") && m.has("time_steps"))
+    m.node().fail("has both 'dt' and 'time_steps': give one of them");
   const auto check_interval = [&](double h, const char* key, const std::string& what) {
     if (!(h > 0.0 && h <= 10.0)) {
       std::ostringstream msg;
