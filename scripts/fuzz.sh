@@ -45,7 +45,7 @@ seeds() {  # the examples each reader is meant for
   case "$1" in
     urdf) echo "$root"/examples/achilles/achilles.urdf "$root"/examples/trajopt/*.urdf ;;
     yaml) echo "$root"/examples/achilles/*.yaml ;;
-    walker) echo "$root"/examples/achilles/walker.yaml "$root"/examples/achilles/paper.yaml ;;
+    walker) echo "$root"/examples/achilles/walker.yaml "$root"/examples/achilles/paper.yaml "$root"/examples/achilles/long_horizon.yaml ;;
     biped) echo "$root"/examples/achilles/achilles.yaml ;;
     trajopt) echo "$root"/examples/trajopt/*.yaml ;;
     environment) ;;

@@ -31,7 +31,7 @@ endif()
 
 # The package's Python files and the model data, copied next to the extension.
 set(cimpc_python_sources cimpc/__init__.py)
-set(cimpc_python_data achilles.urdf achilles.yaml walker.yaml paper.yaml estimator.yaml)
+set(cimpc_python_data achilles.urdf achilles.yaml walker.yaml paper.yaml estimator.yaml long_horizon.yaml)
 set(cimpc_python_copies "")
 foreach(file IN LISTS cimpc_python_sources)
   add_custom_command(OUTPUT "${cimpc_python_dir}/${file}"

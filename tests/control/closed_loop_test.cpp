@@ -188,6 +188,15 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
 TEST_CASE("closed loop: walker.yaml holds cimpc's defaults, paper.yaml over it the paper's", "[closed_loop][yaml]") {
   const std::string dir = std::string(CIMPC_SOURCE_DIR) + "/examples/achilles/";
   SECTION("walker.yaml") { check_same_settings(control::load_walker_parameters(dir + "walker.yaml"), control::WalkerParameters::defaults()); }
+  SECTION("walker.yaml + long_horizon.yaml: only the knots change") {
+    control::WalkerParameters expected = control::WalkerParameters::defaults();
+    expected.mpc.fine_steps = 12;
+    expected.mpc.coarse_stride = 4;
+    const control::WalkerParameters overlay =
+        control::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "long_horizon.yaml"});
+    check_same_settings(overlay, expected);
+    CHECK(overlay.mpc.knot_times().back() == Approx(1.28));
+  }
   SECTION("walker.yaml + paper.yaml") {
     check_same_settings(control::load_walker_parameters(std::vector<std::string>{dir + "walker.yaml", dir + "paper.yaml"}),
                         control::WalkerParameters::paper_defaults());
