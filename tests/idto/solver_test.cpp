@@ -383,8 +383,7 @@ TEST_CASE("on an uneven grid the plan is interpolated within the interval holdin
   idto::Solution solution;
   idto::SolverStats stats;
   opt.solve(opt_state, solution, stats);
-  std::vector<double> times(7);
-  for (int k = 0; k <= 6; ++k) times[k] = p.knot_time(k);
+  std::vector<double> times = p.knot_times();
   Eigen::VectorXd q(7), v(6), tau(6);
   Eigen::internal::set_is_malloc_allowed(false);
   idto::interpolate_solution(model, solution, times, times[4], q, v, tau);

@@ -165,8 +165,7 @@ class MpcController final : public WalkingController {
       Eigen::VectorXd v_tmp(model.nv), tau_tmp(model.nv);
       for (int k = 0; k <= N; ++k) {
         guess[k].resize(model.nq);
-        const double t_k = mpc_.uneven() ? knot_times_[k] : k * mpc_.time_step;
-        interpolate_plan(solution_, now - t_solve_ + t_k, guess[k], v_tmp, tau_tmp);
+        interpolate_plan(solution_, now - t_solve_ + knot_times_[k], guess[k], v_tmp, tau_tmp);
       }
     }
     guess[0] = q;

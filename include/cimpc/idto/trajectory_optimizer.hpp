@@ -394,6 +394,21 @@ using IterationStats = IterationStatsTpl<double>;
 using TrajectoryOptimizerState = TrajectoryOptimizerStateTpl<double>;
 using WarmStart = WarmStartTpl<double>;
 
+namespace internal {
+// The plan at the share lambda of interval [k, k+1]: q_k ⊕ (lambda (q_{k+1} ⊖ q_k)), v linear,
+// tau_k held; tau_out is the tangent-space scratch before it receives tau_k.
+template <typename Scalar>
+void interpolate_in_interval(const ModelTpl<Scalar>& model, const SolutionTpl<Scalar>& solution, int k,
+                             const Scalar& lambda, RefVectorX<Scalar> q_out, RefVectorX<Scalar> v_out,
+                             RefVectorX<Scalar> tau_out) {
+  difference(model, solution.q[k], solution.q[k + 1], tau_out);
+  tau_out *= lambda;
+  integrate(model, solution.q[k], tau_out, q_out);
+  v_out = (Scalar(1) - lambda) * solution.v[k] + lambda * solution.v[k + 1];
+  tau_out = solution.tau[k];
+}
+}  // namespace internal
+
 /// The plan at time `time` in [0, N dt] (clamped), for a low-level controller between
 /// replans: q(s) = q_k ⊕ (lambda (q_{k+1} ⊖ q_k)), v linear between knots, tau piecewise
 /// constant (tau_k acts over [k, k+1]). Does not allocate.
@@ -414,13 +429,7 @@ void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scala
   CIMPC_CHECK_SIZE(tau_out.size(), model.nv, "tau_out");
   const Scalar s = std::clamp(time / time_step, Scalar(0), Scalar(N));
   const int k = std::min(static_cast<int>(floor(s)), N - 1);
-  const Scalar lambda = s - Scalar(k);
-  // tau_out is the tangent-space scratch before it receives tau_k
-  difference(model, solution.q[k], solution.q[k + 1], tau_out);
-  tau_out *= lambda;
-  integrate(model, solution.q[k], tau_out, q_out);
-  v_out = (Scalar(1) - lambda) * solution.v[k] + lambda * solution.v[k + 1];
-  tau_out = solution.tau[k];
+  internal::interpolate_in_interval(model, solution, k, Scalar(s - Scalar(k)), q_out, v_out, tau_out);
 }
 
 /// The same on any grid: knot_times[k] is the time of knot k (knot_times[0] = 0, increasing,
@@ -449,11 +458,7 @@ void interpolate_solution(const ModelTpl<Scalar>& model, const SolutionTpl<Scala
   const int k = static_cast<int>(std::upper_bound(knot_times.begin() + 1, knot_times.end() - 1, t) -
                                  knot_times.begin()) - 1;
   const Scalar lambda = (t - knot_times[k]) / (knot_times[k + 1] - knot_times[k]);
-  difference(model, solution.q[k], solution.q[k + 1], tau_out);
-  tau_out *= lambda;
-  integrate(model, solution.q[k], tau_out, q_out);
-  v_out = (Scalar(1) - lambda) * solution.v[k] + lambda * solution.v[k + 1];
-  tau_out = solution.tau[k];
+  internal::interpolate_in_interval(model, solution, k, lambda, q_out, v_out, tau_out);
 }
 
 /// Text of an exit status ("converged", "max_iterations", ...).

@@ -348,10 +348,9 @@ inline nlohmann::json trajopt_report_json(const Model& model, const Environment&
   const std::vector<double>& t = knot_times;
   // "26 at 0.020 s" on an even grid, "26 over 1.280 s" otherwise
   bool even = true;
-  for (std::size_t k = 1; k < knots; ++k) {
-    const double h = t[k] - t[k - 1], h1 = t[1] - t[0];
-    if (std::abs(h - h1) > 1e-9 * std::max(1.0, std::abs(h1))) even = false;
-  }
+  const double h1 = knots > 1 ? t[1] - t[0] : 0.0;
+  for (std::size_t k = 1; k < knots; ++k)
+    if (std::abs(t[k] - t[k - 1] - h1) > 1e-9 * std::max(1.0, std::abs(h1))) even = false;
   const std::string knots_text = std::to_string(knots) +
                                  (even && knots > 1 ? " at " + fixed(t[1] - t[0], 3) + " s"
                                                     : " over " + fixed(t.back() - t.front(), 3) + " s");
