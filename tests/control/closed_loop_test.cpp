@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -295,6 +296,77 @@ TEST_CASE("closed loop: walker YAML errors name the key", "[closed_loop][yaml][e
   CHECK(second.mpc.solver.max_iterations == 4);
 }
 
+TEST_CASE("closed loop: settings built in code are checked as the file is", "[closed_loop][yaml][errors]") {
+  // every ranged setting, one at a time out of its range: validate() and the YAML reader both
+  // refuse it, naming the same block.key (one list of ranges: WalkerParameters::for_each_range)
+  const control::WalkerParameters defaults = control::WalkerParameters::defaults();
+  REQUIRE_NOTHROW(defaults.validate());
+  REQUIRE_NOTHROW(control::WalkerParameters::paper_defaults().validate());
+  int count = 0, visited = 0;
+  control::WalkerParameters::for_each_range(defaults, [&](const char*, const char*, const auto&, const SettingRange&,
+                                                          double) { ++count; });
+  REQUIRE(count > 40);
+  for (int target = 0; target < count; ++target) {
+    control::WalkerParameters p = defaults;
+    std::string name, yaml;
+    int index = 0;
+    control::WalkerParameters::for_each_range(
+        p, [&](const char* block, const char* key, auto& value, const SettingRange& range, double unit) {
+          if (index++ != target) return;
+          name = std::string(block) + "." + key;
+          // above the range: an int, a double (unit-scaled) or every entry of a per-joint value
+          const double bad = range.hi + 1.0;
+          std::ostringstream text;
+          text << std::setprecision(17) << bad;
+          std::string file_value = text.str();
+          if constexpr (std::is_same_v<std::decay_t<decltype(value)>, control::JointValues>) {
+            value.others = bad;
+            file_value = "{others: " + file_value + "}";
+          } else if constexpr (std::is_same_v<std::decay_t<decltype(value)>, int>) {
+            value = static_cast<int>(bad);
+          } else {
+            value = bad * unit;
+          }
+          const std::string b(block);
+          const auto dot = b.find('.');
+          yaml = dot == std::string::npos
+                     ? b + ":\n  " + key + ": " + file_value + "\n"
+                     : b.substr(0, dot) + ":\n  " + b.substr(dot + 1) + ":\n    " + key + ": " + file_value + "\n";
+        });
+    INFO(name << " from\n" << yaml);
+    CHECK_THROWS_WITH(p.validate(), Catch::Contains(name + (name == "pd.kp" || name == "pd.kd" || name == "mpc.Qq" ||
+                                                                    name == "mpc.Qv" || name == "mpc.R"
+                                                                ? ".others must be in "
+                                                                : " must be in ")));
+    CHECK_THROWS_WITH(control::read_walker_parameters(io::load_yaml_string(yaml, "walker.yaml")),
+                      Catch::Contains("'" + name) && Catch::Contains("must be in"));
+    ++visited;
+  }
+  CHECK(visited == count);
+  // NaN is in no range; the rules between settings hold for code as for files
+  control::WalkerParameters p = defaults;
+  p.reference.blend.rho2 = std::nan("");
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("hlip.blend_rho2 must be in [-1000, 1000], got nan"));
+  p = defaults;
+  p.reference.hlip.command_limits.wz_max = 800 * std::numbers::pi / 180;  // stored in rad, checked in degrees
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("hlip.wz_max_deg must be in (0, 720], got 800"));
+  p = defaults;
+  p.reference.hlip.command_limits.z0_min = p.reference.hlip.command_limits.z0_max + 0.1;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("hlip.z_com_lower must be <= z_com_upper"));
+  p = defaults;
+  p.mpc.foothold_patches.max_height = p.mpc.foothold_patches.min_height;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("mpc.foothold_patches.max_height must be above min_height"));
+  p = defaults;
+  p.mpc.Qq.joints.emplace_back("left_knee_pitch_joint", -1.0);
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("mpc.Qq.joints.left_knee_pitch_joint must be in [0, 1e+09], got -1"));
+  // and a run refuses them before it starts
+  p = defaults;
+  p.fall_height = -1;
+  CHECK_THROWS_WITH(control::run_closed_loop(test::achilles_biped(), control::make_scenario("walk"),
+                                             control::ControllerKind::kProposed, p),
+                    Catch::Contains("walker.fall_height must be in [0, 10], got -1"));
+}
+
 TEST_CASE("closed loop: the wall scenario gives the MPC a thicker wall", "[closed_loop]") {
   const control::Scenario wall = control::make_scenario("wall");
   REQUIRE(wall.environment.boxes.size() == 1);
@@ -492,12 +564,12 @@ TEST_CASE("closed loop: the MPC's knots spaced unevenly", "[closed_loop][mpc][un
   // settings out of range are refused by name
   m.fine_steps = -1;
   CHECK_THROWS_WITH(control::MpcController(biped, Environment::flat_ground(), params, false),
-                    Catch::Contains("mpc.fine_steps must be in [0, num_steps = 25], got -1"));
+                    Catch::Contains("mpc.fine_steps must be in [0, 25], got -1"));
   m.fine_steps = 26;
-  CHECK_THROWS_WITH(m.validate_knots(), Catch::Contains("got 26"));
+  CHECK_THROWS_WITH(m.validate(), Catch::Contains("got 26"));
   m.fine_steps = 12;
   m.coarse_stride = 11;
-  CHECK_THROWS_WITH(m.validate_knots(), Catch::Contains("mpc.coarse_stride must be in [1, 10], got 11"));
+  CHECK_THROWS_WITH(params.validate(), Catch::Contains("mpc.coarse_stride must be in [1, 10], got 11"));
 }
 
 TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop][faults]") {

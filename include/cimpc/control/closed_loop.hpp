@@ -72,6 +72,7 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
                                  ControllerKind controller, const WalkerParameters& settings,
                                  const std::function<void(double)>& progress = nullptr) {
   scenario.validate();
+  settings.validate();
   const Model& model = biped.model;
   const SizeRatio size = size_ratio(settings.reference_robot, biped);
   const WalkerParameters params = scaled_settings(settings, size);

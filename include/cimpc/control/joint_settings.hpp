@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/core/setting_range.hpp"
 #include "cimpc/multibody/biped_description.hpp"
 #include "cimpc/multibody/model.hpp"
 
@@ -35,6 +36,19 @@ struct JointValues {
   double others = 0.0;       ///< joints that are neither leg nor arm
   std::vector<std::pair<std::string, double>> joints;  ///< by joint name, applied last
   Eigen::VectorXd by_index;                            ///< the positional form (size nv), or empty
+
+  /// @throws ConfigError naming the first value outside `range` ("mpc.Qq.legs.knee must be in
+  ///         [0, 1e+09], got -1"); `what` is the setting's name
+  void check_range(const std::string& what, const SettingRange& range) const {
+    const auto check = [&](const std::string& where, double x) { range.check(what + where, x); };
+    for (Eigen::Index i = 0; i < by_index.size(); ++i) check(" entry " + std::to_string(i), by_index[i]);
+    for (int i = 0; i < 3; ++i) check(".base_rotation", base_rotation[i]);
+    for (int i = 0; i < 3; ++i) check(".base_position", base_position[i]);
+    for (std::size_t j = 0; j < legs.size(); ++j) check(std::string(".legs.") + kLegRoles[j], legs[j]);
+    for (const double x : arms) check(".arms", x);
+    check(".others", others);
+    for (const auto& [name, x] : joints) check(".joints." + name, x);
+  }
 
   /// @param what the setting's name, for messages ("mpc.Qq")
   /// @throws ConfigError when by_index has the wrong size, an arm list is longer than one

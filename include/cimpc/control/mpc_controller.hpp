@@ -41,7 +41,7 @@ class MpcController final : public WalkingController {
   /// when WalkerParameters::plan_turns.
   static hlip::ReferenceGeneratorParameters reference_parameters(const WalkerParameters& params,
                                                                  bool standing_only) {
-    params.mpc.validate_knots();
+    params.mpc.validate();
     hlip::ReferenceGeneratorParameters r = params.reference;
     r.options = hlip::ReferenceOptions();
     r.hlip.plan_turns = params.plan_turns;

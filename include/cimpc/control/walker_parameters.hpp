@@ -6,11 +6,14 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 #include <Eigen/Core>
 
 #include "cimpc/core/assert.hpp"
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/core/setting_range.hpp"
 #include "cimpc/hlip/conventions.hpp"
 #include "cimpc/hlip/reference_generator.hpp"
 #include "cimpc/idto/solver_parameters.hpp"
@@ -44,16 +47,21 @@ struct FootholdPatchParameters {
   double max_speed = 0.3;     ///< [m/s] every sphere of the foot slower than this (a foot rocking on a bump: 0.05-0.3)
   double half_size = 0.03;    ///< [m] half side of the square patch under each sphere
 
+  /// Visits every numeric setting with its range, f(key, value, range), keys as in walker.yaml's
+  /// mpc.foothold_patches (Self: the struct, const or not).
+  template <class Self, class F>
+  static void for_each_range(Self& s, F&& f) {
+    f("min_height", s.min_height, SettingRange{0, 0.5});
+    f("max_height", s.max_height, SettingRange{0, 1, true});
+    f("max_speed", s.max_speed, SettingRange{0, 10, true});
+    f("half_size", s.half_size, SettingRange{0, 0.5, true});
+  }
   /// @throws ConfigError naming the first value out of range (keys as in walker.yaml)
   void validate() const {
-    const auto check = [](bool ok, const char* what) {
-      if (!ok) throw ConfigError(std::string("mpc.foothold_patches: ") + what);
-    };
-    check(std::isfinite(min_height) && min_height >= 0, "min_height must be finite and >= 0");
-    check(std::isfinite(max_height) && max_height > min_height && max_height <= 1.0,
-          "max_height must be in (min_height, 1] m");
-    check(std::isfinite(max_speed) && max_speed > 0 && max_speed <= 10, "max_speed must be in (0, 10] m/s");
-    check(std::isfinite(half_size) && half_size > 0 && half_size <= 0.5, "half_size must be in (0, 0.5] m");
+    for_each_range(*this, [](const char* key, double value, const SettingRange& range) {
+      range.check(std::string("mpc.foothold_patches.") + key, value);
+    });
+    if (!(max_height > min_height)) throw ConfigError("mpc.foothold_patches.max_height must be above min_height");
   }
 };
 
@@ -69,17 +77,31 @@ struct MpcParameters {
   int fine_steps = 0;  ///< 0..N, used when coarse_stride > 1
 
   bool uneven() const { return coarse_stride > 1 && fine_steps < num_steps; }
-  /// @throws ConfigError naming the knot setting out of range (keys as in walker.yaml)
-  void validate_knots() const {
-    if (num_steps < 1) throw ConfigError("mpc.num_steps must be >= 1, got " + std::to_string(num_steps));
-    if (!(std::isfinite(time_step) && time_step > 0)) throw ConfigError("mpc.time_step must be finite and > 0");
-    // the YAML reader's ranges: the reference grid stays below 10 N + 1 knots
-    if (coarse_stride < 1 || coarse_stride > 10)
-      throw ConfigError("mpc.coarse_stride must be in [1, 10], got " + std::to_string(coarse_stride));
-    if (fine_steps < 0 || fine_steps > num_steps)
-      throw ConfigError("mpc.fine_steps must be in [0, num_steps = " + std::to_string(num_steps) + "], got " +
-                        std::to_string(fine_steps));
+  /// Visits every setting with its range, f(key, value, range), keys as in walker.yaml's mpc
+  /// block; value is a double, an int or JointValues (Self: the struct, const or not). The
+  /// foothold patches and the solver have their own lists.
+  template <class Self, class F>
+  static void for_each_range(Self& m, F&& f) {
+    // a replan's time and memory grow with N and the iterations: 200 knots (4x the paper's 25
+    // ... 50) and 50 iterations bound one replan to about 0.3 s on one core
+    f("num_steps", m.num_steps, SettingRange{1, 200});
+    f("time_step", m.time_step, SettingRange{0, 1, true});
+    // uneven knots: the reference grid has fine_steps + (N - fine_steps) coarse_stride
+    // intervals, at most 2000 (10x the largest N)
+    f("coarse_stride", m.coarse_stride, SettingRange{1, 10});
+    f("fine_steps", m.fine_steps, SettingRange{0, double(m.num_steps)});
+    f("iterations", m.solver.max_iterations, SettingRange{1, 50});
+    f("replan_period", m.replan_period, SettingRange{0, 10, true});
+    f("Qq", m.Qq, SettingRange{0, 1e9});
+    f("Qv", m.Qv, SettingRange{0, 1e9});
+    f("R", m.R, SettingRange{0, 1e9});
+    // the paper's terminal weights are the running ones scaled (MPC.Qf_q_scaling)
+    f("Qf_q_scaling", m.terminal_q_scaling, SettingRange{0, 1e6});
+    f("Qf_v_scaling", m.terminal_v_scaling, SettingRange{0, 1e6});
   }
+  /// @throws ConfigError naming the first setting out of range (keys as in walker.yaml:
+  ///         "mpc.coarse_stride must be in [1, 10], got 11"), the solver's included
+  void validate() const;
   /// out[k] = grid[grid_index(k)], k = 0..N: a reference on the time_step grid read at the knots.
   /// @throws DimensionError unless grid has grid_intervals() + 1 entries
   void sample_at_knots(const std::vector<Eigen::VectorXd>& grid, std::vector<Eigen::VectorXd>& out) const {
@@ -198,6 +220,56 @@ struct WalkerParameters {
   /// between the measurement and the controllers (docs/walker.md#state-estimator); off by default
   StateEstimatorParameters estimator;
 
+  /// Visits every ranged setting, f(block, key, value, range, unit), by walker.yaml's block
+  /// ("mpc", "mpc.foothold_patches", ...) and key; value is a double, an int or JointValues,
+  /// and the file holds value / unit (degrees for the keys ending in _deg). The YAML reader and
+  /// validate() both walk this list (Self: WalkerParameters, const or not).
+  template <class Self, class F>
+  static void for_each_range(Self& p, F&& f) {
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    const auto in = [&f](const char* block) {
+      return [&f, block](const char* key, auto& value, const SettingRange& range) { f(block, key, value, range, 1.0); };
+    };
+    f("reference_robot", "leg_length", p.reference_robot.leg_length, SettingRange{0, 100}, 1.0);
+    f("reference_robot", "mass", p.reference_robot.mass, SettingRange{0, 1e6}, 1.0);
+    sim::SimulatorParameters::for_each_range(p.simulator, in("simulator"));
+    f("pd", "kp", p.kp, SettingRange{0, 1e6}, 1.0);
+    f("pd", "kd", p.kd, SettingRange{0, 1e6}, 1.0);
+    MpcParameters::for_each_range(p.mpc, in("mpc"));
+    FootholdPatchParameters::for_each_range(p.mpc.foothold_patches, in("mpc.foothold_patches"));
+    auto& h = p.reference.hlip;
+    f("hlip", "t_ssp", h.hlip.t_ssp, SettingRange{0.05, 2.0}, 1.0);
+    f("hlip", "gravity", h.hlip.gravity, SettingRange{0, 100, true}, 1.0);
+    f("hlip", "z_apex", h.swing.apex_height, SettingRange{0, 0.5}, 1.0);
+    f("hlip", "z_foot_offset", h.swing.ground_offset, SettingRange{-0.2, 0.2}, 1.0);
+    f("hlip", "hip_bias", h.hip_bias, SettingRange{0, 1}, 1.0);
+    f("hlip", "ux_max", h.step_limits.ux_max, SettingRange{0, 5, true}, 1.0);
+    f("hlip", "uy_max", h.step_limits.uy_max, SettingRange{0, 5, true}, 1.0);
+    f("hlip", "vx_max", h.command_limits.vx_max, SettingRange{0, 10, true}, 1.0);
+    f("hlip", "vy_max", h.command_limits.vy_max, SettingRange{0, 10, true}, 1.0);
+    f("hlip", "wz_max_deg", h.command_limits.wz_max, SettingRange{0, 720, true}, kDeg);
+    f("hlip", "z_com_lower", h.command_limits.z0_min, SettingRange{0, 5, true}, 1.0);
+    f("hlip", "z_com_upper", h.command_limits.z0_max, SettingRange{0, 5, true}, 1.0);
+    // the blend normalizes its command terms by these same limits (blend_phi reads them)
+    auto& b = p.reference.blend;
+    f("hlip", "vx_base_threshold", b.vx_base_threshold, SettingRange{0, 10, true}, 1.0);
+    f("hlip", "vy_base_threshold", b.vy_base_threshold, SettingRange{0, 10, true}, 1.0);
+    f("hlip", "wz_base_threshold_deg", b.wz_base_threshold, SettingRange{0, 720, true}, kDeg);
+    // alpha = 1/2 tanh(rho1 (phi - rho2)) + 1/2: a steepness and a point on phi's scale
+    f("hlip", "blend_rho1", b.rho1, SettingRange{0, 1e3, true}, 1.0);
+    f("hlip", "blend_rho2", b.rho2, SettingRange{-1e3, 1e3}, 1.0);
+    f("walker", "heading_gain", p.heading_gain, SettingRange{0, 100}, 1.0);
+    f("walker", "fall_height", p.fall_height, SettingRange{0, 10}, 1.0);
+    f("walker", "log_period", p.log_period, SettingRange{0, 10, true}, 1.0);
+    f("estimator", "measurement_std", p.estimator.measurement_std, SettingRange{0, 10, true}, 1.0);
+    f("estimator", "acceleration_std", p.estimator.acceleration_std, SettingRange{0, 1e6, true}, 1.0);
+  }
+
+  /// Every range of for_each_range and the rules between settings, as the YAML reader checks
+  /// them, for settings built in code. @throws ConfigError naming the setting by its
+  /// walker.yaml key ("hlip.ux_max must be in (0, 5], got -1")
+  void validate() const;
+
   static WalkerParameters paper_defaults() {
     WalkerParameters p;
     p.kp.legs = {800, 800, 800, 900, 150, 150};  // the last: ankle roll, for six-joint legs
@@ -235,5 +307,45 @@ struct WalkerParameters {
     return p;
   }
 };
+
+namespace internal {
+/// f for for_each_range that throws on the first value out of range, named block.key.
+inline auto range_checker(std::string block) {
+  return [block = std::move(block)](const char* key, const auto& value, const SettingRange& range, double unit = 1.0) {
+    const std::string name = block + "." + key;
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, JointValues>) {
+      value.check_range(name, range);
+    } else {
+      if constexpr (std::is_same_v<std::decay_t<decltype(value)>, int>) {
+        range.check(name, value);
+      } else {
+        range.check(name, value / unit);
+      }
+    }
+  };
+}
+}  // namespace internal
+
+inline void MpcParameters::validate() const {
+  for_each_range(*this, internal::range_checker("mpc"));
+  foothold_patches.validate();
+  solver.validate();
+}
+
+inline void WalkerParameters::validate() const {
+  for_each_range(*this, [](const char* block, const char* key, const auto& value, const SettingRange& range,
+                           double unit) { internal::range_checker(block)(key, value, range, unit); });
+  // the rules between settings
+  if (reference_robot.is_set() && !(reference_robot.mass > 0))
+    throw ConfigError("reference_robot.mass must be > 0 with a leg_length (0 for both: the settings are absolute)");
+  if (!(mpc.foothold_patches.max_height > mpc.foothold_patches.min_height))
+    throw ConfigError("mpc.foothold_patches.max_height must be above min_height");
+  const hlip::CommandLimits& limits = reference.hlip.command_limits;
+  if (!(limits.z0_min <= limits.z0_max)) throw ConfigError("hlip.z_com_lower must be <= z_com_upper");
+  if (reference.hlip.swing.bezier_order != 5 && reference.hlip.swing.bezier_order != 7)
+    throw ConfigError("hlip.bezier_order must be 5 or 7, got " + std::to_string(reference.hlip.swing.bezier_order));
+  if (simulator.engine == sim::SimulatorEngine::kMujoco) simulator.mujoco.validate(simulator.time_step);
+  mpc.solver.validate();
+}
 
 }  // namespace cimpc::control

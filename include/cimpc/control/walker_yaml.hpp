@@ -1,9 +1,9 @@
 #pragma once
 
 #include <cmath>
-#include <numbers>
-#include <sstream>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -28,36 +28,37 @@ namespace cimpc::control::internal::walker_yaml {
 using io::YamlMap;
 using io::YamlNode;
 
-/// An allowed interval for a setting: [lo, hi], or (lo, hi] when lo_open. The bounds keep a
-/// value physically meaningful and a run's time and memory bounded (docs/reliability.md).
-struct Range {
-  double lo, hi;
-  bool lo_open = false;
-  bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && x <= hi; }
-  std::string text() const {
-    std::ostringstream s;
-    s << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-    return s.str();
-  }
-};
-inline constexpr Range kPositive{0, 1e12, true};
+using Range = SettingRange;
 
-// `value` replaced by the key's when present, then checked against the range, key named.
-inline double ranged(const YamlMap& m, const char* key, double value, Range range) {
-  value = m.get<double>(key, value);
-  if (!range.contains(value)) {
-    std::ostringstream s;
-    s << "must be in " << range.text() << ", got " << value;
-    m.fail(key, s.str());
+// `value` replaced by the key's when present (the file holds value / unit), then checked
+// against the range, key named.
+template <class T>
+void read_ranged(const YamlMap& m, const char* key, T& value, const Range& range, double unit = 1.0) {
+  if constexpr (std::is_same_v<T, int>) {
+    value = m.get<int>(key, value);
+    if (!range.contains(value)) m.fail(key, range.violation(value));
+  } else {
+    const double x = m.get<double>(key, value / unit);
+    if (!range.contains(x)) m.fail(key, range.violation(x));
+    value = x * unit;
   }
-  return value;
 }
-inline int ranged_int(const YamlMap& m, const char* key, int value, int lo, int hi) {
-  value = m.get<int>(key, value);
-  if (value < lo || value > hi)
-    m.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(value));
-  return value;
+inline void read_joint_values(const YamlNode& node, control::JointValues& out, Range range);
+
+// Every setting of `block` in control::WalkerParameters::for_each_range, read from m: the
+// one list of ranges that WalkerParameters::validate() checks too.
+inline void read_block(const YamlMap& m, std::string_view block, control::WalkerParameters& p) {
+  control::WalkerParameters::for_each_range(
+      p, [&](const char* b, const char* key, auto& value, const Range& range, double unit) {
+        if (block != b) return;
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, control::JointValues>) {
+          if (auto n = m.find(key)) read_joint_values(*n, value, range);
+        } else {
+          read_ranged(m, key, value, range, unit);
+        }
+      });
 }
+
 // A per-joint setting (control::JointValues, docs/walker.md#per-joint-settings), overlaid on `out`:
 //   {base_rotation: x | [3], base_position: x | [3], legs: [5 or 6] | {hip_yaw: x, ...},
 //    arms: x | [one per arm joint], others: x, joints: {name: x, ...}}
@@ -65,20 +66,14 @@ inline int ranged_int(const YamlMap& m, const char* key, int value, int lo, int 
 // against the robot's nv when the run starts). Every value must be in `range`.
 inline void read_joint_values(const YamlNode& node, control::JointValues& out, Range range) {
   const auto check = [&](const YamlNode& at, double x) {
-    if (range.contains(x)) return x;
-    std::ostringstream s;
-    s << "must be in " << range.text() << ", got " << x;
-    at.fail(s.str());
+    if (!range.contains(x)) at.fail(range.violation(x));
+    return x;
   };
   if (node.is_sequence()) {
     out = control::JointValues{};
     out.by_index = node.as_vector();
-    for (Eigen::Index i = 0; i < out.by_index.size(); ++i) {
-      if (range.contains(out.by_index[i])) continue;
-      std::ostringstream s;
-      s << "entry " << i << " must be in " << range.text() << ", got " << out.by_index[i];
-      node.fail(s.str());
-    }
+    for (Eigen::Index i = 0; i < out.by_index.size(); ++i)
+      if (!range.contains(out.by_index[i])) node.fail("entry " + std::to_string(i) + " " + range.violation(out.by_index[i]));
     return;
   }
   if (!node.is_map()) node.fail("must be a mapping by role ({legs: ..., arms: ...}) or a list by velocity index" + node.describe_found());
@@ -128,15 +123,9 @@ inline void read_joint_values(const YamlNode& node, control::JointValues& out, R
   }
 }
 
-inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
-  // 10 ms at most: the joint PD and contact run at this step
-  s.time_step = ranged(m, "time_step", s.time_step, {0, 0.01, true});
-  s.contact_stiffness = ranged(m, "contact_stiffness", s.contact_stiffness, {0, 1e9, true});
-  s.contact_damping = ranged(m, "contact_damping", s.contact_damping, {0, 1e7});
-  s.friction_coefficient = ranged(m, "friction_coefficient", s.friction_coefficient, {0, 10});
-  s.max_penetration = ranged(m, "max_penetration", s.max_penetration, {0, 1, true});
-  s.contact_iterations = ranged_int(m, "contact_iterations", s.contact_iterations, 1, 10000);
-  s.contact_tolerance = ranged(m, "contact_tolerance", s.contact_tolerance, {0, 1, true});
+inline void read_simulator(const YamlMap& m, control::WalkerParameters& p) {
+  read_block(m, "simulator", p);
+  sim::SimulatorParameters& s = p.simulator;
   s.joint_damping = m.get<bool>("joint_damping", s.joint_damping);
   s.torque_limits = m.get<bool>("torque_limits", s.torque_limits);
   if (m.has("engine")) {
@@ -172,42 +161,20 @@ inline void read_simulator(const YamlMap& m, sim::SimulatorParameters& s) {
   }
 }
 
-inline void read_pd(const YamlMap& m, control::WalkerParameters& p) {
-  if (auto n = m.find("kp")) read_joint_values(*n, p.kp, {0, 1e6});
-  if (auto n = m.find("kd")) read_joint_values(*n, p.kd, {0, 1e6});
-}
-
-inline void read_mpc(const YamlMap& m, control::MpcParameters& mpc) {
-  // a replan's time and memory grow with N and the iterations: 200 knots (4x the paper's 25
-  // ... 50) and 50 iterations bound one replan to about 0.3 s on one core
-  mpc.num_steps = ranged_int(m, "num_steps", mpc.num_steps, 1, 200);
-  mpc.time_step = ranged(m, "time_step", mpc.time_step, {0, 1, true});
-  // uneven knots: the reference grid has fine_steps + (N - fine_steps) coarse_stride intervals,
-  // at most 2000 (10x the largest N)
-  mpc.coarse_stride = ranged_int(m, "coarse_stride", mpc.coarse_stride, 1, 10);
-  mpc.fine_steps = ranged_int(m, "fine_steps", mpc.fine_steps, 0, mpc.num_steps);
-  const int iterations = ranged_int(m, "iterations", mpc.solver.max_iterations, 1, 50);
-  mpc.replan_period = ranged(m, "replan_period", mpc.replan_period, {0, 10, true});
-  for (const auto& [key, w] : {std::pair{"Qq", &mpc.Qq}, std::pair{"Qv", &mpc.Qv}, std::pair{"R", &mpc.R}})
-    if (auto n = m.find(key)) read_joint_values(*n, *w, {0, 1e9});
-  // the paper's terminal weights are the running ones scaled (MPC.Qf_q_scaling)
-  mpc.terminal_q_scaling = ranged(m, "Qf_q_scaling", mpc.terminal_q_scaling, {0, 1e6});
-  mpc.terminal_v_scaling = ranged(m, "Qf_v_scaling", mpc.terminal_v_scaling, {0, 1e6});
+inline void read_mpc(const YamlMap& m, control::WalkerParameters& p) {
+  read_block(m, "mpc", p);
+  control::MpcParameters& mpc = p.mpc;
   if (auto solver = m.find("solver")) {
     // one key for one fact: a walker file names the iterations per replan mpc.iterations
     if (solver->is_map() && solver->raw()["max_iterations"])
       YamlMap(*solver).fail("max_iterations", "is set by mpc.iterations in a walker file; remove it here");
     io::read_solver_parameters(*solver, mpc.solver);
   }
-  mpc.solver.max_iterations = iterations;
   if (auto n = m.find("foothold_patches")) {
     const YamlMap f = n->as_map({"enabled", "min_height", "max_height", "max_speed", "half_size"});
     control::FootholdPatchParameters& fp = mpc.foothold_patches;
     fp.enabled = f.get<bool>("enabled", fp.enabled);
-    fp.min_height = ranged(f, "min_height", fp.min_height, {0, 0.5});
-    fp.max_height = ranged(f, "max_height", fp.max_height, {0, 1, true});
-    fp.max_speed = ranged(f, "max_speed", fp.max_speed, {0, 10, true});
-    fp.half_size = ranged(f, "half_size", fp.half_size, {0, 0.5, true});
+    read_block(f, "mpc.foothold_patches", p);
     if (!(fp.max_height > fp.min_height)) f.fail("max_height", "must be above min_height");
   }
 }
@@ -237,32 +204,12 @@ inline void read_conventions(const YamlMap& m, hlip::Conventions& c) {
 
 inline void read_hlip(const YamlMap& m, control::WalkerParameters& p) {
   hlip::Hlip3dParameters& h = p.reference.hlip;
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  h.hlip.t_ssp = ranged(m, "t_ssp", h.hlip.t_ssp, {0.05, 2.0});
+  read_block(m, "hlip", p);
   p.gait.t_ssp = h.hlip.t_ssp;  // one step duration for the clock and the planner
-  h.hlip.gravity = ranged(m, "gravity", h.hlip.gravity, {0, 100, true});
-  h.swing.apex_height = ranged(m, "z_apex", h.swing.apex_height, {0, 0.5});
-  h.swing.ground_offset = ranged(m, "z_foot_offset", h.swing.ground_offset, {-0.2, 0.2});
   h.swing.bezier_order = m.get<int>("bezier_order", h.swing.bezier_order);
   if (h.swing.bezier_order != 5 && h.swing.bezier_order != 7) m.fail("bezier_order", "must be 5 or 7");
-  h.hip_bias = ranged(m, "hip_bias", h.hip_bias, {0, 1});
-  h.step_limits.ux_max = ranged(m, "ux_max", h.step_limits.ux_max, {0, 5, true});
-  h.step_limits.uy_max = ranged(m, "uy_max", h.step_limits.uy_max, {0, 5, true});
-  h.command_limits.vx_max = ranged(m, "vx_max", h.command_limits.vx_max, {0, 10, true});
-  h.command_limits.vy_max = ranged(m, "vy_max", h.command_limits.vy_max, {0, 10, true});
-  h.command_limits.wz_max = kDeg * ranged(m, "wz_max_deg", h.command_limits.wz_max / kDeg, {0, 720, true});
-  h.command_limits.z0_min = ranged(m, "z_com_lower", h.command_limits.z0_min, {0, 5, true});
-  h.command_limits.z0_max = ranged(m, "z_com_upper", h.command_limits.z0_max, {0, 5, true});
   if (!(h.command_limits.z0_min > 0 && h.command_limits.z0_min <= h.command_limits.z0_max))
     m.fail("z_com_lower", "must be > 0 and <= z_com_upper");
-  // the blend normalizes its command terms by these same limits (blend_phi reads them)
-  hlip::BlendParameters& b = p.reference.blend;
-  b.vx_base_threshold = ranged(m, "vx_base_threshold", b.vx_base_threshold, {0, 10, true});
-  b.vy_base_threshold = ranged(m, "vy_base_threshold", b.vy_base_threshold, {0, 10, true});
-  b.wz_base_threshold = kDeg * ranged(m, "wz_base_threshold_deg", b.wz_base_threshold / kDeg, {0, 720, true});
-  // alpha = 1/2 tanh(rho1 (phi - rho2)) + 1/2: a steepness and a point on phi's scale
-  b.rho1 = ranged(m, "blend_rho1", b.rho1, {0, 1e3, true});
-  b.rho2 = ranged(m, "blend_rho2", b.rho2, {-1e3, 1e3});
 }
 
 }  // namespace cimpc::control::internal::walker_yaml
@@ -279,8 +226,7 @@ inline control::WalkerParameters read_walker_parameters(
                                    "estimator"});
   if (auto n = top.find("reference_robot")) {
     const YamlMap r = n->as_map({"leg_length", "mass"});
-    p.reference_robot.leg_length = ranged(r, "leg_length", p.reference_robot.leg_length, {0, 100});
-    p.reference_robot.mass = ranged(r, "mass", p.reference_robot.mass, {0, 1e6});
+    read_block(r, "reference_robot", p);
     if (p.reference_robot.is_set() && !(p.reference_robot.mass > 0))
       r.fail("mass", "must be > 0 with a leg_length (0 for both: the settings are absolute)");
   }
@@ -289,14 +235,14 @@ inline control::WalkerParameters read_walker_parameters(
                               "friction_coefficient", "max_penetration", "contact_iterations",
                               "contact_tolerance", "joint_damping", "torque_limits", "engine",
                               "mujoco"}),
-                   p.simulator);
+                   p);
   }
-  if (auto n = top.find("pd")) read_pd(n->as_map({"kp", "kd"}), p);
+  if (auto n = top.find("pd")) read_block(n->as_map({"kp", "kd"}), "pd", p);
   if (auto n = top.find("mpc")) {
     read_mpc(n->as_map({"num_steps", "time_step", "iterations", "replan_period", "Qq", "Qv", "R",
                         "Qf_q_scaling", "Qf_v_scaling", "solver", "foothold_patches", "coarse_stride",
                         "fine_steps"}),
-             p.mpc);
+             p);
   }
   if (auto n = top.find("conventions")) {
     read_conventions(n->as_map({"preset", "lagged_phase", "base_height", "ik_failure", "arms",
@@ -317,15 +263,12 @@ inline control::WalkerParameters read_walker_parameters(
   if (auto n = top.find("walker")) {
     const YamlMap w = n->as_map({"plan_turns", "heading_gain", "fall_height", "log_period"});
     p.plan_turns = w.get<bool>("plan_turns", p.plan_turns);
-    p.heading_gain = ranged(w, "heading_gain", p.heading_gain, {0, 100});
-    p.fall_height = ranged(w, "fall_height", p.fall_height, {0, 10});
-    p.log_period = ranged(w, "log_period", p.log_period, {0, 10, true});
+    read_block(w, "walker", p);
   }
   if (auto n = top.find("estimator")) {
     const YamlMap e = n->as_map({"enabled", "measurement_std", "acceleration_std"});
     p.estimator.enabled = e.get<bool>("enabled", p.estimator.enabled);
-    p.estimator.measurement_std = ranged(e, "measurement_std", p.estimator.measurement_std, {0, 10, true});
-    p.estimator.acceleration_std = ranged(e, "acceleration_std", p.estimator.acceleration_std, {0, 1e6, true});
+    read_block(e, "estimator", p);
   }
   return p;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cimpc/core/exceptions.hpp"
+#include "cimpc/core/setting_range.hpp"
 #include "cimpc/core/types.hpp"
 #include "cimpc/multibody/model.hpp"
 
@@ -88,16 +89,25 @@ struct SimulatorParameters {
   bool torque_limits = true;          ///< clamp joint torques to model.effort_limit
   MujocoParameters mujoco;
 
+  /// Visits every numeric setting with its range, f(key, value, range), keys as in a walker
+  /// file's simulator block (Self: SimulatorParameters or const SimulatorParameters).
+  template <class Self, class F>
+  static void for_each_range(Self& s, F&& f) {
+    f("time_step", s.time_step, SettingRange{0, 0.01, true});  // the joint PD and contact run at this step
+    f("contact_stiffness", s.contact_stiffness, SettingRange{0, 1e9, true});
+    f("contact_damping", s.contact_damping, SettingRange{0, 1e7});
+    f("friction_coefficient", s.friction_coefficient, SettingRange{0, 10});
+    f("max_penetration", s.max_penetration, SettingRange{0, 1, true});
+    f("contact_iterations", s.contact_iterations, SettingRange{1, 1e4});  // time per step
+    f("contact_tolerance", s.contact_tolerance, SettingRange{0, 1, true});
+  }
+
+  /// @throws ConfigError naming the first setting out of range ("simulator.time_step must be
+  ///         in (0, 0.01], got 1")
   void validate() const {
-    auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-    if (!positive(time_step)) throw ConfigError("simulator: time_step must be > 0");
-    if (!positive(contact_stiffness)) throw ConfigError("simulator: contact_stiffness must be > 0");
-    if (!(contact_damping >= 0 && std::isfinite(contact_damping)))
-      throw ConfigError("simulator: contact_damping must be >= 0");
-    if (!(friction_coefficient >= 0 && std::isfinite(friction_coefficient)))
-      throw ConfigError("simulator: friction_coefficient must be >= 0");
-    if (!positive(max_penetration)) throw ConfigError("simulator: max_penetration must be > 0");
-    if (contact_iterations < 1) throw ConfigError("simulator: contact_iterations must be >= 1");
+    for_each_range(*this, [](const char* key, const auto& value, const SettingRange& range) {
+      range.check(std::string("simulator.") + key, value);
+    });
     if (engine == SimulatorEngine::kMujoco) mujoco.validate(time_step);
   }
 };
