@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -129,6 +130,25 @@ TEST_CASE("closed loop: scenarios and controllers are checked by name", "[closed
   CHECK_THROWS_WITH(walk.set_push_start(1.0), Catch::Contains("needs exactly one push, it has 0"));
   moved.pushes[0].force_W.x() = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(moved.validate(), Catch::Contains("push force is not finite"));
+  // a scenario built in code is checked whole: commands, hold window, faults, masses
+  const control::Scenario good = control::make_scenario("walk");
+  REQUIRE_NOTHROW(good.validate());
+  const double nan = std::nan("");
+  const std::pair<std::function<void(control::Scenario&)>, const char*> broken[] = {
+      {[&](control::Scenario& b) { b.commands[1].command.vx = nan; }, "command keyframe 1 is not finite"},
+      {[&](control::Scenario& b) { b.commands[0].t = nan; }, "command keyframe 0 is not finite"},
+      {[&](control::Scenario& b) { std::swap(b.commands[0], b.commands[1]); }, "must be sorted in time"},
+      {[&](control::Scenario& b) { b.hold_end = b.hold_start - 1; }, "hold_start <= hold_end"},
+      {[&](control::Scenario& b) { b.faults.solve_failure_every = -1; }, "faults.solve_failure_every must be >= 0"},
+      {[&](control::Scenario& b) { b.faults.stale_state_end = nan; }, "a fault interval bound is NaN"},
+      {[&](control::Scenario& b) { b.link_mass_scale = std::numeric_limits<double>::infinity(); },
+       "link_mass_scale must be finite and > 0"},
+  };
+  for (const auto& [mend, message] : broken) {
+    control::Scenario b = good;
+    mend(b);
+    CHECK_THROWS_WITH(b.validate(), Catch::Contains(message));
+  }
 }
 
 namespace {

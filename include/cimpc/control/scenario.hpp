@@ -143,10 +143,22 @@ struct Scenario {
       if (!p.force_W.allFinite()) throw ConfigError("scenario '" + name + "': push force is not finite");
     }
     if (commands.empty()) throw ConfigError("scenario '" + name + "': no command keyframes");
-    for (std::size_t k = 1; k < commands.size(); ++k)
-      if (commands[k].t < commands[k - 1].t)
+    for (std::size_t k = 0; k < commands.size(); ++k) {
+      const hlip::HlipCommand& c = commands[k].command;
+      if (!(std::isfinite(commands[k].t) && std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.wz) &&
+            std::isfinite(c.z0)))
+        throw ConfigError("scenario '" + name + "': command keyframe " + std::to_string(k) + " is not finite");
+      if (k > 0 && commands[k].t < commands[k - 1].t)
         throw ConfigError("scenario '" + name + "': command keyframes must be sorted in time");
-    if (!(link_mass_scale > 0)) throw ConfigError("scenario '" + name + "': link_mass_scale must be > 0");
+    }
+    if (!(std::isfinite(hold_start) && std::isfinite(hold_end) && hold_start <= hold_end))
+      throw ConfigError("scenario '" + name + "': the hold window needs finite hold_start <= hold_end");
+    if (faults.solve_failure_every < 0)
+      throw ConfigError("scenario '" + name + "': faults.solve_failure_every must be >= 0 (0: never)");
+    for (const double t : {faults.nan_state_start, faults.nan_state_end, faults.stale_state_start, faults.stale_state_end})
+      if (std::isnan(t)) throw ConfigError("scenario '" + name + "': a fault interval bound is NaN");
+    if (!(link_mass_scale > 0 && std::isfinite(link_mass_scale)))
+      throw ConfigError("scenario '" + name + "': link_mass_scale must be finite and > 0");
     if (!(state_noise_std >= 0 && std::isfinite(state_noise_std)))
       throw ConfigError("scenario '" + name + "': state_noise_std must be finite and >= 0");
     for (const double f : link_mass_factors)
