@@ -41,6 +41,17 @@ idto::ProblemDefinition box_problem(const Model& model, int N, double dt) {
   return p;
 }
 
+// An optimizer, its state and one solve from its default guess: the set-up most tests share.
+struct SolvedProblem {
+  idto::TrajectoryOptimizer opt;
+  idto::TrajectoryOptimizerState state;
+  idto::Solution solution;
+  idto::SolverStats stats;
+  idto::ExitStatus status;
+  SolvedProblem(const Model& model, const idto::ProblemDefinition& problem, const idto::SolverParameters& params)
+      : opt(model, problem, params), state(opt.make_state()), status(opt.solve(state, solution, stats)) {}
+};
+
 }  // namespace
 
 TEST_CASE("pendulum swing-up reaches the upright goal (IDTO example settings)", "[idto][solve]") {
@@ -53,21 +64,17 @@ TEST_CASE("pendulum swing-up reaches the upright goal (IDTO example settings)", 
   idto::SolverParameters params;
   params.max_iterations = 50;
   params.equality_constraints = false;
-  idto::TrajectoryOptimizer opt(model, p, params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  const idto::ExitStatus status = opt.solve(opt_state, solution, stats);
-  CHECK(status == idto::ExitStatus::kMaxIterations);
-  REQUIRE(stats.num_iterations == 50);
+  SolvedProblem run(model, p, params);
+  CHECK(run.status == idto::ExitStatus::kMaxIterations);
+  REQUIRE(run.stats.num_iterations == 50);
   // within 0.1 rad of upright (the terminal weight trades ~0.05 rad against torque)
-  CHECK(std::abs(solution.q.back()[0] - 3.1415) < 0.1);
-  CHECK(std::abs(solution.v.back()[0]) < 1.0);
-  CHECK(stats.final_cost < 0.5 * stats.initial_cost);
+  CHECK(std::abs(run.solution.q.back()[0] - 3.1415) < 0.1);
+  CHECK(std::abs(run.solution.v.back()[0]) < 1.0);
+  CHECK(run.stats.final_cost < 0.5 * run.stats.initial_cost);
   // every accepted step decreased the cost, rejected ones left it unchanged
-  for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
-    const auto& it = stats.iterations[k];
-    const auto& next = stats.iterations[k + 1];
+  for (std::size_t k = 0; k + 1 < run.stats.iterations.size(); ++k) {
+    const auto& it = run.stats.iterations[k];
+    const auto& next = run.stats.iterations[k + 1];
     INFO("iteration " << k);
     if (it.accepted) {
       CHECK(next.cost < it.cost);
@@ -81,9 +88,9 @@ TEST_CASE("pendulum swing-up reaches the upright goal (IDTO example settings)", 
   const double ml2 = mass * 0.25 + 1e-3;
   Data data(model);
   for (int t = 0; t < p.num_steps; ++t) {
-    const double a = (solution.v[t + 1][0] - solution.v[t][0]) / p.time_step;
-    const double g = generalized_gravity(model, data, solution.q[t + 1])[0];
-    CHECK(solution.tau[t][0] == Approx(ml2 * a + g + 0.1 * solution.v[t + 1][0]).margin(1e-9));
+    const double a = (run.solution.v[t + 1][0] - run.solution.v[t][0]) / p.time_step;
+    const double g = generalized_gravity(model, data, run.solution.q[t + 1])[0];
+    CHECK(run.solution.tau[t][0] == Approx(ml2 * a + g + 0.1 * run.solution.v[t + 1][0]).margin(1e-9));
   }
 }
 
@@ -92,14 +99,10 @@ TEST_CASE("trust-region ratio and radius updates follow the trust-region rules",
   idto::SolverParameters params;
   params.max_iterations = 30;
   params.trust_region_initial = 1e-3;  // small: the first steps hit the boundary
-  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(20), params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
-  for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
-    const auto& it = stats.iterations[k];
-    const double next_radius = stats.iterations[k + 1].trust_region_radius;
+  SolvedProblem run(model, test::pendulum_swing_up(20), params);
+  for (std::size_t k = 0; k + 1 < run.stats.iterations.size(); ++k) {
+    const auto& it = run.stats.iterations[k];
+    const double next_radius = run.stats.iterations[k + 1].trust_region_radius;
     INFO("iteration " << k << " rho " << it.trust_ratio);
     if (it.trust_ratio < 0.25) {
       CHECK(next_radius == Approx(it.trust_region_radius / 4));
@@ -112,7 +115,7 @@ TEST_CASE("trust-region ratio and radius updates follow the trust-region rules",
   }
   // the radius grew from the small start at least once
   bool grew = false;
-  for (const auto& it : stats.iterations) grew = grew || it.trust_region_radius > 1e-3;
+  for (const auto& it : run.stats.iterations) grew = grew || it.trust_region_radius > 1e-3;
   CHECK(grew);
 }
 
@@ -144,19 +147,15 @@ TEST_CASE("the trust-region iterates never increase the cost", "[idto][solve]") 
       params.trust_region_max = std::max(radius, 1e5);
       idto::ProblemDefinition problem = test::pendulum_swing_up(20);
       problem.time_step = dt;
-      idto::TrajectoryOptimizer opt(model, problem, params);
-      idto::TrajectoryOptimizerState opt_state = opt.make_state();
-      idto::Solution solution;
-      idto::SolverStats stats;
-      opt.solve(opt_state, solution, stats);
+      SolvedProblem run(model, problem, params);
       INFO("dt " << dt << " radius " << radius);
-      for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
-        const auto& it = stats.iterations[k];
-        const double next = stats.iterations[k + 1].cost;
+      for (std::size_t k = 0; k + 1 < run.stats.iterations.size(); ++k) {
+        const auto& it = run.stats.iterations[k];
+        const double next = run.stats.iterations[k + 1].cost;
         CHECK(next <= it.cost);
         if (!it.accepted) CHECK(next == it.cost);
       }
-      CHECK(stats.final_cost <= stats.initial_cost);
+      CHECK(run.stats.final_cost <= run.stats.initial_cost);
     }
   }
 }
@@ -167,13 +166,9 @@ TEST_CASE("a linear system with quadratic cost has trust ratio 1", "[idto][solve
   model.gravity.setZero();
   idto::SolverParameters params;
   params.max_iterations = 3;
-  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(10), params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
-  REQUIRE(!stats.iterations.empty());
-  CHECK(stats.iterations[0].trust_ratio == Approx(1.0).epsilon(1e-6));
+  SolvedProblem run(model, test::pendulum_swing_up(10), params);
+  REQUIRE(!run.stats.iterations.empty());
+  CHECK(run.stats.iterations[0].trust_ratio == Approx(1.0).epsilon(1e-6));
 }
 
 TEST_CASE("free-floating box converges through the quaternion path", "[idto][solve]") {
@@ -183,17 +178,13 @@ TEST_CASE("free-floating box converges through the quaternion path", "[idto][sol
   idto::SolverParameters params;
   params.max_iterations = 40;
   params.equality_constraints = false;  // thrusters allowed, penalized by R
-  idto::TrajectoryOptimizer opt(model, p, params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
-  const Eigen::VectorXd err = difference(model, p.q_nom.back(), solution.q.back());
+  SolvedProblem run(model, p, params);
+  const Eigen::VectorXd err = difference(model, p.q_nom.back(), run.solution.q.back());
   CHECK(err.norm() < 0.05);
-  CHECK(stats.final_cost < 2e-2 * stats.initial_cost);
-  for (const auto& q : solution.q) CHECK(std::abs(q.head<4>().norm() - 1.0) < 1e-12);
+  CHECK(run.stats.final_cost < 2e-2 * run.stats.initial_cost);
+  for (const auto& q : run.solution.q) CHECK(std::abs(q.head<4>().norm() - 1.0) < 1e-12);
   // gradient norm has dropped by orders of magnitude
-  CHECK(stats.iterations.back().gradient_norm < 1e-3 * stats.iterations.front().gradient_norm);
+  CHECK(run.stats.iterations.back().gradient_norm < 1e-3 * run.stats.iterations.front().gradient_norm);
 }
 
 TEST_CASE("equality constraints drive the base wrench of a free box to zero", "[idto][solve]") {
@@ -236,36 +227,32 @@ TEST_CASE("warm start, MPC shift and no allocation after the first solve", "[idt
   const idto::ProblemDefinition p = test::pendulum_swing_up(20);
   idto::SolverParameters params;
   params.max_iterations = 30;
-  idto::TrajectoryOptimizer opt(model, p, params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
-  const double cold_cost = stats.final_cost;
+  SolvedProblem run(model, p, params);
+  const double cold_cost = run.stats.final_cost;
 
   // warm start from the solution: the cost starts where it ended
-  opt.set_initial_guess(opt_state, solution.q);
-  opt.solve(opt_state, solution, stats);
-  CHECK(stats.initial_cost == Approx(cold_cost));
+  run.opt.set_initial_guess(run.state, run.solution.q);
+  run.opt.solve(run.state, run.solution, run.stats);
+  CHECK(run.stats.initial_cost == Approx(cold_cost));
 
   // shift by one knot: knot t of the new guess is knot t+1 of the old one
-  const Trajectory before = opt_state.warm_start().q;
-  opt.set_initial_state(before[1], solution.v[1]);
-  opt.shift_warm_start(opt_state);
-  const Trajectory& after = opt_state.warm_start().q;
+  const Trajectory before = run.state.warm_start().q;
+  run.opt.set_initial_state(before[1], run.solution.v[1]);
+  run.opt.shift_warm_start(run.state);
+  const Trajectory& after = run.state.warm_start().q;
   for (int t = 0; t < p.num_steps; ++t) CHECK(after[t][0] == before[t + 1][0]);
   CHECK(after[p.num_steps][0] == before[p.num_steps][0]);
 
   // MPC solves: no heap allocation once Solution and SolverStats are sized
-  opt.solve(opt_state, solution, stats);
+  run.opt.solve(run.state, run.solution, run.stats);
   Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < 3; ++k) {
-    opt.set_initial_state(opt_state.warm_start().q[1], solution.v[1]);
-    opt.shift_warm_start(opt_state);
-    opt.solve(opt_state, solution, stats);
+    run.opt.set_initial_state(run.state.warm_start().q[1], run.solution.v[1]);
+    run.opt.shift_warm_start(run.state);
+    run.opt.solve(run.state, run.solution, run.stats);
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  CHECK(std::isfinite(stats.final_cost));
+  CHECK(std::isfinite(run.stats.final_cost));
 }
 
 TEST_CASE("free box MPC solves with constraints do not allocate", "[idto][no_malloc]") {
@@ -273,16 +260,12 @@ TEST_CASE("free box MPC solves with constraints do not allocate", "[idto][no_mal
   const idto::ProblemDefinition p = box_problem(model, 8, 0.05);
   idto::SolverParameters params;
   params.max_iterations = 3;
-  idto::TrajectoryOptimizer opt(model, p, params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
+  SolvedProblem run(model, p, params);
   Eigen::internal::set_is_malloc_allowed(false);
-  opt.shift_warm_start(opt_state);
-  opt.solve(opt_state, solution, stats);
+  run.opt.shift_warm_start(run.state);
+  run.opt.solve(run.state, run.solution, run.stats);
   Eigen::internal::set_is_malloc_allowed(true);
-  CHECK(stats.num_iterations == 3);
+  CHECK(run.stats.num_iterations == 3);
 }
 
 TEST_CASE("Armijo line search decreases the cost at every iteration", "[idto][solve]") {
@@ -290,17 +273,13 @@ TEST_CASE("Armijo line search decreases the cost at every iteration", "[idto][so
   idto::SolverParameters params;
   params.method = idto::SolverMethod::kLinesearch;
   params.max_iterations = 30;
-  idto::TrajectoryOptimizer opt(model, test::pendulum_swing_up(), params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
-  REQUIRE(stats.num_iterations >= 2);
-  for (std::size_t k = 0; k + 1 < stats.iterations.size(); ++k) {
-    CHECK(stats.iterations[k].accepted);
-    CHECK(stats.iterations[k + 1].cost < stats.iterations[k].cost);
+  SolvedProblem run(model, test::pendulum_swing_up(), params);
+  REQUIRE(run.stats.num_iterations >= 2);
+  for (std::size_t k = 0; k + 1 < run.stats.iterations.size(); ++k) {
+    CHECK(run.stats.iterations[k].accepted);
+    CHECK(run.stats.iterations[k + 1].cost < run.stats.iterations[k].cost);
   }
-  CHECK(std::abs(solution.q.back()[0] - 3.1415) < 0.1);
+  CHECK(std::abs(run.solution.q.back()[0] - 3.1415) < 0.1);
 }
 
 TEST_CASE("convergence checks stop the solve with status kConverged", "[idto][solve]") {
@@ -345,29 +324,25 @@ TEST_CASE("the plan is interpolated between knots without allocation", "[idto][m
   const idto::ProblemDefinition p = box_problem(model, 10, 0.05);
   idto::SolverParameters params;
   params.max_iterations = 5;
-  idto::TrajectoryOptimizer opt(model, p, params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
+  SolvedProblem run(model, p, params);
   Eigen::VectorXd q(7), v(6), tau(6);
   Eigen::internal::set_is_malloc_allowed(false);
-  idto::interpolate_solution(model, solution, 0.05, 3 * 0.05, q, v, tau);
+  idto::interpolate_solution(model, run.solution, 0.05, 3 * 0.05, q, v, tau);
   Eigen::internal::set_is_malloc_allowed(true);
-  CHECK((q - solution.q[3]).cwiseAbs().maxCoeff() < 1e-12);
-  CHECK((v - solution.v[3]).cwiseAbs().maxCoeff() < 1e-12);
-  CHECK((tau - solution.tau[3]).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((q - run.solution.q[3]).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((v - run.solution.v[3]).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - run.solution.tau[3]).cwiseAbs().maxCoeff() == 0.0);
   // halfway between knots 3 and 4: half the tangent-space step, mean velocity, tau_3
-  idto::interpolate_solution(model, solution, 0.05, 3.5 * 0.05, q, v, tau);
-  const Eigen::VectorXd half = 0.5 * difference(model, solution.q[3], solution.q[4]);
-  CHECK((difference(model, solution.q[3], q) - half).norm() < 1e-12);
-  CHECK((v - 0.5 * (solution.v[3] + solution.v[4])).norm() < 1e-12);
-  CHECK((tau - solution.tau[3]).norm() == 0.0);
+  idto::interpolate_solution(model, run.solution, 0.05, 3.5 * 0.05, q, v, tau);
+  const Eigen::VectorXd half = 0.5 * difference(model, run.solution.q[3], run.solution.q[4]);
+  CHECK((difference(model, run.solution.q[3], q) - half).norm() < 1e-12);
+  CHECK((v - 0.5 * (run.solution.v[3] + run.solution.v[4])).norm() < 1e-12);
+  CHECK((tau - run.solution.tau[3]).norm() == 0.0);
   // clamped at the ends
-  idto::interpolate_solution(model, solution, 0.05, 10.0, q, v, tau);
-  CHECK((q - solution.q.back()).cwiseAbs().maxCoeff() < 1e-12);
-  CHECK((tau - solution.tau.back()).norm() == 0.0);
-  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, 0.05, 0.0, v, v, tau),
+  idto::interpolate_solution(model, run.solution, 0.05, 10.0, q, v, tau);
+  CHECK((q - run.solution.q.back()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - run.solution.tau.back()).norm() == 0.0);
+  CHECK_THROWS_AS(idto::interpolate_solution(model, run.solution, 0.05, 0.0, v, v, tau),
                   DimensionError);
 }
 
@@ -378,46 +353,42 @@ TEST_CASE("on an uneven grid the plan is interpolated within the interval holdin
   p.time_steps = {0.02, 0.02, 0.02, 0.06, 0.06, 0.06};
   idto::SolverParameters params;
   params.max_iterations = 5;
-  idto::TrajectoryOptimizer opt(model, p, params);
-  idto::TrajectoryOptimizerState opt_state = opt.make_state();
-  idto::Solution solution;
-  idto::SolverStats stats;
-  opt.solve(opt_state, solution, stats);
+  SolvedProblem run(model, p, params);
   std::vector<double> times = p.knot_times();
   Eigen::VectorXd q(7), v(6), tau(6);
   Eigen::internal::set_is_malloc_allowed(false);
-  idto::interpolate_solution(model, solution, times, times[4], q, v, tau);
+  idto::interpolate_solution(model, run.solution, times, times[4], q, v, tau);
   Eigen::internal::set_is_malloc_allowed(true);
-  CHECK((q - solution.q[4]).cwiseAbs().maxCoeff() < 1e-12);
-  CHECK((tau - solution.tau[4]).norm() == 0.0);
+  CHECK((q - run.solution.q[4]).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - run.solution.tau[4]).norm() == 0.0);
   // a quarter into the interval [0.06, 0.12]: a quarter of its tangent step, tau_3
-  idto::interpolate_solution(model, solution, times, 0.075, q, v, tau);
-  const Eigen::VectorXd quarter = 0.25 * difference(model, solution.q[3], solution.q[4]);
-  CHECK((difference(model, solution.q[3], q) - quarter).norm() < 1e-12);
-  CHECK((v - (0.75 * solution.v[3] + 0.25 * solution.v[4])).norm() < 1e-12);
-  CHECK((tau - solution.tau[3]).norm() == 0.0);
+  idto::interpolate_solution(model, run.solution, times, 0.075, q, v, tau);
+  const Eigen::VectorXd quarter = 0.25 * difference(model, run.solution.q[3], run.solution.q[4]);
+  CHECK((difference(model, run.solution.q[3], q) - quarter).norm() < 1e-12);
+  CHECK((v - (0.75 * run.solution.v[3] + 0.25 * run.solution.v[4])).norm() < 1e-12);
+  CHECK((tau - run.solution.tau[3]).norm() == 0.0);
   // in the fine part the even formula with 0.02 s agrees
   Eigen::VectorXd q_even(7), v_even(6), tau_even(6);
-  idto::interpolate_solution(model, solution, times, 0.031, q, v, tau);
-  idto::interpolate_solution(model, solution, 0.02, 0.031, q_even, v_even, tau_even);
+  idto::interpolate_solution(model, run.solution, times, 0.031, q, v, tau);
+  idto::interpolate_solution(model, run.solution, 0.02, 0.031, q_even, v_even, tau_even);
   CHECK((q - q_even).norm() < 1e-12);
   CHECK((v - v_even).norm() < 1e-12);
   // clamped at both ends; times that do not increase are refused
-  idto::interpolate_solution(model, solution, times, 1.0, q, v, tau);
-  CHECK((q - solution.q.back()).cwiseAbs().maxCoeff() < 1e-12);
-  CHECK((tau - solution.tau.back()).norm() == 0.0);
-  idto::interpolate_solution(model, solution, times, -1.0, q, v, tau);
-  CHECK((q - solution.q.front()).cwiseAbs().maxCoeff() < 1e-12);
+  idto::interpolate_solution(model, run.solution, times, 1.0, q, v, tau);
+  CHECK((q - run.solution.q.back()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((tau - run.solution.tau.back()).norm() == 0.0);
+  idto::interpolate_solution(model, run.solution, times, -1.0, q, v, tau);
+  CHECK((q - run.solution.q.front()).cwiseAbs().maxCoeff() < 1e-12);
   times[2] = times[1];
-  CHECK_THROWS_WITH(idto::interpolate_solution(model, solution, times, 0.0, q, v, tau),
+  CHECK_THROWS_WITH(idto::interpolate_solution(model, run.solution, times, 0.0, q, v, tau),
                     Catch::Contains("knot_times must increase (entry 2)"));
   times.pop_back();
-  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, times, 0.0, q, v, tau), DimensionError);
+  CHECK_THROWS_AS(idto::interpolate_solution(model, run.solution, times, 0.0, q, v, tau), DimensionError);
   times = p.knot_times();
-  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, times, std::nan(""), q, v, tau), NumericalError);
-  CHECK_THROWS_AS(idto::interpolate_solution(model, solution, 0.05, std::nan(""), q, v, tau), NumericalError);
+  CHECK_THROWS_AS(idto::interpolate_solution(model, run.solution, times, std::nan(""), q, v, tau), NumericalError);
+  CHECK_THROWS_AS(idto::interpolate_solution(model, run.solution, 0.05, std::nan(""), q, v, tau), NumericalError);
   // a shift by one knot is no fixed time on this grid
-  CHECK_THROWS_WITH(opt.shift_warm_start(opt_state), Catch::Contains("the knots are spaced unevenly"));
+  CHECK_THROWS_WITH(run.opt.shift_warm_start(run.state), Catch::Contains("the knots are spaced unevenly"));
 }
 
 TEST_CASE("the warm start is a value: copied, restored and replayed bit for bit", "[idto][mpc]") {
