@@ -28,3 +28,5 @@ hlip:
   z_apex: 0.08              # [m] swing apex height
   blend_rho1: 5.0           # alpha(phi) = 0.5 tanh(rho1 (phi - rho2)) + 0.5
   blend_rho2: 0.5
+estimator:
+  enabled: false            # the paper's controllers read the measured state

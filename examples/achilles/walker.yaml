@@ -128,6 +128,6 @@ walker:                     # cimpc's additions to the paper's controller
   log_period: 0.01          # [s] between rows of log.csv
 
 estimator:                  # between the measurement and the controllers (docs/walker.md#state-estimator)
-  enabled: false            # off: the controllers read the measured state, as the paper's do
+  enabled: true             # (cimpc: the paper has none; false reads the measured state)
   measurement_std: 0.05     # [m, rad, m/s, rad/s] noise of each measured entry
   acceleration_std: 20.0    # [m/s^2, rad/s^2] process noise: unmodelled acceleration

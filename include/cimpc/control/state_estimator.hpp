@@ -15,7 +15,7 @@ namespace cimpc::control {
 
 /// Settings of StateEstimator (walker YAML `estimator:`).
 struct StateEstimatorParameters {
-  bool enabled = false;  ///< off: the controller reads the measurement itself (the paper)
+  bool enabled = false;  ///< off: the controller reads the measurement itself (the paper; cimpc's defaults turn it on)
   /// [m, rad, m/s, rad/s] standard deviation of the measurement noise on each entry of q (in the
   /// tangent space) and of v
   double measurement_std = 0.05;

@@ -217,7 +217,8 @@ struct WalkerParameters {
   double heading_gain = 1.0;
   double fall_height = 0.1;       ///< [m] the run is a fall when the torso origin goes below
   double log_period = 0.01;       ///< [s] between log rows
-  /// between the measurement and the controllers (docs/walker.md#state-estimator); off by default
+  /// between the measurement and the controllers (docs/walker.md#state-estimator); off in the
+  /// paper's values, on in cimpc's defaults
   StateEstimatorParameters estimator;
 
   /// Visits every ranged setting, f(block, key, value, range, unit), by walker.yaml's block
@@ -304,6 +305,9 @@ struct WalkerParameters {
     // (walking backward at 0.3 m/s starts), still alpha(0) < 0.01 at rest
     p.reference.blend.rho1 = 10.0;
     p.reference.blend.rho2 = 0.3;
+    // the controllers read a filtered state: sigma_x = 0.05 noise on the MPC's initial state
+    // no longer topples it (docs/walker.md#changelog)
+    p.estimator.enabled = true;
     return p;
   }
 };
