@@ -52,6 +52,7 @@ mpc:                        # the CI-MPC (IDTO; paper Tables I, III; docs/method
   replan_period: 0.02       # [s] of simulated time: 50 Hz
   coarse_stride: 1          # knots spaced unevenly: the last N - fine_steps intervals are this
   fine_steps: 0             # many time_steps long; 1 keeps them even (docs/walker.md#uneven-knots)
+  cost_decay_time: 0.0      # [s] running cost of knot k times exp(-t_k / this); 0: not discounted
   # Weights on the base rotation vector (the paper's 4.0 on the four quaternion entries acts
   # on it as 4 / 4 = 1.0), base position, joints. Arms: shoulder pitch, roll, yaw, elbow.
   # cimpc (paper): base rotation 2.5 (1.0) and angular velocity 1.0 (0.4); hip yaw 0.2 (0.4);

@@ -61,10 +61,18 @@ std::vector<double> uneven_intervals(int N) {
   return h;
 }
 
-void check_derivatives(const Model& model, int N, unsigned seed, bool uneven = false) {
+// Running weights s_t between 0 and 1.5, one of them 0 (a knot whose running cost is off).
+std::vector<double> running_weights(int N) {
+  std::vector<double> s(N);
+  for (int t = 0; t < N; ++t) s[t] = t == 1 ? 0.0 : 1.5 * std::exp(-0.4 * t);
+  return s;
+}
+
+void check_derivatives(const Model& model, int N, unsigned seed, bool uneven = false, bool weighted = false) {
   std::mt19937 rng(seed);
   test::RandomProblem rp = test::random_problem(model, N, 0.05, rng);
   if (uneven) rp.problem.time_steps = uneven_intervals(N);
+  if (weighted) rp.problem.running_weights = running_weights(N);
   idto::TrajectoryOptimizer opt(model, rp.problem);
   Eigen::VectorXd g;
   idto::PentaDiagonalMatrix H(N + 1, model.nv);
@@ -171,6 +179,10 @@ TEST_CASE("gradient and Gauss-Newton Hessian agree with finite differences", "[i
   }
   SECTION("free box, uneven knots") { check_derivatives(build_free_box<double>(), 5, 7, true); }
   SECTION("Achilles, uneven knots") { check_derivatives(io::load_urdf(test::achilles_urdf_path()), 3, 8, true); }
+  SECTION("free box, uneven knots, running weights") { check_derivatives(build_free_box<double>(), 5, 10, true, true); }
+  SECTION("Achilles, running weights") {
+    check_derivatives(io::load_urdf(test::achilles_urdf_path()), 3, 11, false, true);
+  }
 }
 
 // The cost on an uneven grid against the pendulum's equation of motion written out by hand:
@@ -185,6 +197,9 @@ TEST_CASE("the cost on an uneven grid is the hand-written sum for a pendulum", "
   p.v_init[0] = 0.4;
   p.Qq[0] = 0.7;
   const idto::TrajectoryOptimizer opt(model, p);
+  idto::ProblemDefinition weighted = p;
+  weighted.running_weights = running_weights(N);
+  const idto::TrajectoryOptimizer weighted_opt(model, weighted);
   Trajectory q(N + 1, Eigen::VectorXd::Zero(1));
   for (int t = 1; t <= N; ++t) q[t][0] = 0.3 * t + 0.1 * t * t;
   Data data(model);
@@ -193,16 +208,20 @@ TEST_CASE("the cost on an uneven grid is the hand-written sum for a pendulum", "
   std::vector<double> v(N + 1);
   v[0] = p.v_init[0];
   for (int t = 1; t <= N; ++t) v[t] = (q[t][0] - q[t - 1][0]) / h(t);
-  double cost = 0;
+  double cost = 0, weighted_cost = 0;
   for (int t = 0; t < N; ++t) {
     const double a = (v[t + 1] - v[t]) / h(t + 1);
     const double tau = ml2 * a + 0.1 * v[t + 1] + generalized_gravity(model, data, q[t + 1])[0];
     const double eq = q[t][0] - p.q_nom[t][0], ev = v[t] - p.v_nom[t][0];
-    cost += h(t + 1) * (p.Qq[0] * eq * eq + p.Qv[0] * ev * ev + p.R[0] * tau * tau);
+    const double running = p.Qq[0] * eq * eq + p.Qv[0] * ev * ev + p.R[0] * tau * tau;
+    cost += h(t + 1) * running;
+    weighted_cost += h(t + 1) * weighted.running_weights[t] * running;
   }
   const double eq = q[N][0] - p.q_nom[N][0], ev = v[N] - p.v_nom[N][0];
   cost += p.Qf_q[0] * eq * eq + p.Qf_v[0] * ev * ev;
+  weighted_cost += p.Qf_q[0] * eq * eq + p.Qf_v[0] * ev * ev;  // the terminal cost is not scaled
   CHECK(opt.calc_cost(q) == Approx(cost).epsilon(1e-12));
+  CHECK(weighted_opt.calc_cost(q) == Approx(weighted_cost).epsilon(1e-12));
 }
 
 TEST_CASE("time_steps all equal to time_step give the even grid bit for bit", "[idto][derivatives]") {

@@ -51,6 +51,18 @@ TEST_CASE("a valid problem passes and bad problems raise named errors", "[idto][
   p.time_steps = {0.02, std::numeric_limits<double>::infinity(), 0.1};
   CHECK_THROWS_WITH(p.validate(model), Catch::Contains("'time_steps' entry 1 = inf"));
 
+  // running weights s_0..s_{N-1}, each >= 0 and finite (0 turns a knot's running cost off)
+  p = good;
+  p.running_weights = {1.0, 0.0, 0.5};
+  CHECK_NOTHROW(p.validate(model));
+  p.running_weights = {1.0, 0.5};
+  CHECK_THROWS_AS(p.validate(model), DimensionError);
+  CHECK_THROWS_WITH(p.validate(model), Catch::Contains("'running_weights' has 2 entries, expected num_steps = 3"));
+  p.running_weights = {1.0, -0.5, 1.0};
+  CHECK_THROWS_WITH(p.validate(model), Catch::Contains("'running_weights' entry 1 = -0.5, must be >= 0"));
+  p.running_weights = {1.0, 1.0, std::numeric_limits<double>::quiet_NaN()};
+  CHECK_THROWS_AS(p.validate(model), ConfigError);
+
   p = good;
   p.R[2] = -1.0;
   CHECK_THROWS_AS(p.validate(model), ConfigError);

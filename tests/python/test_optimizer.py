@@ -138,6 +138,27 @@ def test_uneven_knots_equal_the_even_grid_when_all_equal_and_differ_otherwise(tm
         cimpc.TrajectoryOptimizer(config.model, uneven, parameters)
 
 
+def test_running_weights_of_one_change_nothing_and_a_discount_changes_the_plan():
+    config = cimpc.load_trajopt(PENDULUM)
+    parameters = cimpc.SolverParameters()
+    parameters.max_iterations = 10
+    plain = cimpc.TrajectoryOptimizer(config.model, config.problem, parameters).solve()
+    ones = cimpc.load_trajopt(PENDULUM).problem
+    ones.running_weights = [1.0] * ones.num_steps
+    np.testing.assert_array_equal(cimpc.TrajectoryOptimizer(config.model, ones, parameters).solve().q, plain.q)
+    discounted = cimpc.load_trajopt(PENDULUM).problem
+    discounted.running_weights = list(np.exp(-np.arange(discounted.num_steps) * discounted.time_step / 0.5))
+    solution = cimpc.TrajectoryOptimizer(config.model, discounted, parameters).solve()
+    assert solution.stats["final_cost"] < solution.stats["initial_cost"]
+    assert not np.array_equal(solution.q, plain.q)
+    discounted.running_weights = [1.0] * (discounted.num_steps - 1)
+    with pytest.raises(cimpc.DimensionError, match="running_weights"):
+        cimpc.TrajectoryOptimizer(config.model, discounted, parameters)
+    discounted.running_weights = [-1.0] * discounted.num_steps
+    with pytest.raises(cimpc.ConfigError, match="running_weights"):
+        cimpc.TrajectoryOptimizer(config.model, discounted, parameters)
+
+
 def test_optimizer_errors_name_the_field():
     config = cimpc.load_trajopt(PENDULUM)
     problem = config.problem

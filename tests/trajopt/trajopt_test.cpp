@@ -113,6 +113,20 @@ TEST_CASE("problem files: bad input is named with its line", "[trajopt][yaml]") 
              Contains("'problem' has both 'dt' and 'time_steps': give one of them"));
   CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  time_steps: [0.05, 0.05]\n")),
              Contains("'problem.time_steps' has 2 entries, expected 40"));
+  CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  dt: 0.05\n  running_weights: [1, 0.5]\n")),
+             Contains("'problem.running_weights' has 2 entries, expected 40"));
+  {
+    std::string weights = "[-1";  // 40 entries, the first negative
+    for (int t = 1; t < 40; ++t) weights += ", 1";
+    CHECK_THAT(error_of(pendulum_with("  dt: 0.05\n", "  dt: 0.05\n  running_weights: " + weights + "]\n")),
+               Contains("'problem.running_weights' entry 0 must be in [0, 1e+06], got -1"));
+    // 0 is allowed: that knot's running cost is off
+    const io::TrajoptConfig c =
+        trajopt_from(pendulum_with("  dt: 0.05\n", "  dt: 0.05\n  running_weights: [0" + weights.substr(3) + "]\n"));
+    REQUIRE(c.problem.running_weights.size() == 40);
+    CHECK(c.problem.running_weights[0] == 0.0);
+    CHECK(c.problem.running_weights[39] == 1.0);
+  }
   CHECK_THAT(error_of(pendulum_with("q_init: [0.0]", "q_init: [0.0, 1.0]")),
              Contains("test.yaml:7: 'problem.q_init' has 2 entries, expected 1"));
   CHECK_THAT(error_of(pendulum_with("  R: 5.0", "  R: .nan")),

@@ -180,6 +180,9 @@ void bind_optimizer(py::module_& m) {
       .def_readwrite("time_step", &Problem::time_step, "dt > 0 [s]: every interval, unless time_steps is given")
       .def_readwrite("time_steps", &Problem::time_steps,
                      "h_1..h_N [s] for knots spaced unevenly (size N), or empty: every interval is time_step")
+      .def_readwrite("running_weights", &Problem::running_weights,
+                     "s_0..s_{N-1} >= 0: knot t's running cost weighted h_{t+1} s_t (a discounted horizon), "
+                     "or empty: every s_t is 1")
       .def("knot_time", &Problem::knot_time, "t"_a, "time of knot t since knot 0 [s]")
       .def_readwrite("q_init", &Problem::q_init, "q_0, (nq,)")
       .def_readwrite("v_init", &Problem::v_init, "v_0, (nv,)")

@@ -143,6 +143,7 @@ class MpcController final : public WalkingController {
       problem.num_steps = N;
       problem.time_step = mpc_.time_step;
       problem.time_steps = mpc_.intervals();
+      problem.running_weights = mpc_.running_weights();
       problem.q_init = q;
       problem.v_init = v;
       problem.q_nom = *q_nom;

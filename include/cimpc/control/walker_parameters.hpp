@@ -92,6 +92,7 @@ struct MpcParameters {
     f("fine_steps", m.fine_steps, SettingRange{0, double(m.num_steps)});
     f("iterations", m.solver.max_iterations, SettingRange{1, 50});
     f("replan_period", m.replan_period, SettingRange{0, 10, true});
+    f("cost_decay_time", m.cost_decay_time, SettingRange{0, 100});
     f("Qq", m.Qq, SettingRange{0, 1e9});
     f("Qv", m.Qv, SettingRange{0, 1e9});
     f("R", m.R, SettingRange{0, 1e9});
@@ -125,6 +126,17 @@ struct MpcParameters {
     std::vector<double> t(static_cast<std::size_t>(num_steps) + 1);
     for (int k = 0; k <= num_steps; ++k) t[k] = double(grid_index(k)) * time_step;
     return t;
+  }
+  /// [s] the running cost of knot k is discounted by exp(-t_k / tau) (0: not discounted), so a
+  /// long horizon informs the plan without outweighing the next steps
+  double cost_decay_time = 0.0;
+  /// s_0..s_{N-1} for idto::ProblemDefinition::running_weights: empty when not discounted.
+  std::vector<double> running_weights() const {
+    std::vector<double> s;
+    if (!(cost_decay_time > 0)) return s;
+    const std::vector<double> t = knot_times();
+    for (int k = 0; k < num_steps; ++k) s.push_back(std::exp(-t[k] / cost_decay_time));
+    return s;
   }
   double replan_period = 0.02;   ///< [s] of simulated time (50 Hz)
   /// solver.max_iterations: the Gauss-Newton iterations per replan (walker YAML: mpc.iterations)

@@ -241,7 +241,7 @@ inline control::WalkerParameters read_walker_parameters(
   if (auto n = top.find("mpc")) {
     read_mpc(n->as_map({"num_steps", "time_step", "iterations", "replan_period", "Qq", "Qv", "R",
                         "Qf_q_scaling", "Qf_v_scaling", "solver", "foothold_patches", "coarse_stride",
-                        "fine_steps"}),
+                        "fine_steps", "cost_decay_time"}),
              p);
   }
   if (auto n = top.find("conventions")) {

@@ -38,6 +38,10 @@ struct ProblemDefinitionTpl {
   /// Optional h_1..h_N [s], each > 0: the interval lengths when the knots are not evenly spaced.
   /// Empty: every interval is time_step. Given: size N, and time_step is not used.
   std::vector<Scalar> time_steps;
+  /// Optional s_0..s_{N-1}, each >= 0 and finite: knot t's running cost is weighted
+  /// h_{t+1} s_t instead of h_{t+1} (a discounted horizon, docs/method/idto.md#running-weights).
+  /// Empty: every s_t is 1. The terminal cost is not scaled.
+  std::vector<Scalar> running_weights;
   VectorX<Scalar> q_init;            ///< q_0, size nq (unit quaternions)
   VectorX<Scalar> v_init;            ///< v_0, size nv
   std::vector<VectorX<Scalar>> q_nom;  ///< N + 1 nominal configurations, size nq each
@@ -153,6 +157,20 @@ void ProblemDefinitionTpl<Scalar>::validate(const ModelTpl<Scalar>& model) const
       if (!std::isfinite(h) || h <= 0.0) {
         std::ostringstream what;
         what << "ProblemDefinition: 'time_steps' entry " << t << " = " << h << ", must be > 0 and finite";
+        throw ConfigError(what.str());
+      }
+    }
+  }
+  if (!running_weights.empty()) {
+    if (static_cast<int>(running_weights.size()) != num_steps) {
+      throw DimensionError("ProblemDefinition: 'running_weights' has " + std::to_string(running_weights.size()) +
+                           " entries, expected num_steps = " + std::to_string(num_steps) + " (s_0..s_{N-1}), or none");
+    }
+    for (int t = 0; t < num_steps; ++t) {
+      const double s = cimpc::value_of(running_weights[t]);
+      if (!std::isfinite(s) || s < 0.0) {
+        std::ostringstream what;
+        what << "ProblemDefinition: 'running_weights' entry " << t << " = " << s << ", must be >= 0 and finite";
         throw ConfigError(what.str());
       }
     }

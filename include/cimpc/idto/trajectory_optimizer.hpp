@@ -382,6 +382,8 @@ class TrajectoryOptimizerTpl {
   int nfree_;
   /// h_[t] = h_t, the interval [t-1, t] (t = 1..N), and inv_h_[t] = 1 / h_t; entry 0 unused
   std::vector<Scalar> h_, inv_h_;
+  /// w_[t] = h_{t+1} s_t, the weight of knot t's running cost (t = 0..N-1)
+  std::vector<Scalar> w_;
   Scalar h_min_;  ///< the shortest interval (the round-off level of the trust ratio)
   std::vector<int> free_iv_;  // angular velocity offset of each free joint
   std::vector<int> unactuated_;

@@ -95,6 +95,9 @@ TrajectoryOptimizerTpl<Scalar>::TrajectoryOptimizerTpl(const Model& model,
     inv_h_[t] = Scalar(1) / h_[t];
     h_min_ = t == 1 ? h_[t] : std::min(h_min_, h_[t]);
   }
+  w_.assign(static_cast<std::size_t>(N_), Scalar(0));
+  for (int t = 0; t < N_; ++t)
+    w_[t] = problem_.running_weights.empty() ? h_[t + 1] : Scalar(h_[t + 1] * problem_.running_weights[t]);
   parameters_.validate();
   CIMPC_CHECK_AS(ConfigError, nv_ >= 1, "TrajectoryOptimizer: the model has no degrees of freedom");
   for (int b = 1; b < model_.nbodies; ++b) {
@@ -422,7 +425,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_values(Workspace& ws, const Trajectory
   Scalar cost(0);
   for (int t = 0; t < N_; ++t) {
     ws.w_tmp = values.v[t] - p.v_nom[t];
-    cost += h_[t + 1] * ((values.e_q[t].array().square() * p.Qq.array()).sum() +
+    cost += w_[t] * ((values.e_q[t].array().square() * p.Qq.array()).sum() +
                    (ws.w_tmp.array().square() * p.Qv.array()).sum() +
                    (values.tau[t].array().square() * p.R.array()).sum());
   }
@@ -600,7 +603,7 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& value
     if (terminal) {
       ws.w_tmp = Scalar(2) * p.Qf_q;
     } else {
-      ws.w_tmp = Scalar(2) * h_[t + 1] * p.Qq;
+      ws.w_tmp = Scalar(2) * w_[t] * p.Qq;
     }
     const Matrix3<Scalar>* E = rot_at(values.rot_q, t);
     ws.dv_tmp = ws.w_tmp.cwiseProduct(values.e_q[t]);
@@ -613,7 +616,7 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& value
     if (terminal) {
       ws.w_tmp = Scalar(2) * p.Qf_v;
     } else {
-      ws.w_tmp = Scalar(2) * h_[t + 1] * p.Qv;
+      ws.w_tmp = Scalar(2) * w_[t] * p.Qv;
     }
     const Scalar inv_dt = inv_h_[t];
     ws.dv_tmp = ws.w_tmp.cwiseProduct(values.v[t] - p.v_nom[t]);
@@ -632,8 +635,8 @@ void TrajectoryOptimizerTpl<Scalar>::assemble(Workspace& ws, const Values& value
   // lower block triangle of U^T U: one symmetric rank-nv update of a (3 nv)^2 scratch instead
   // of six dense products (C blocks: lower triangle only, mirrored below).
   for (int t = 0; t < N_; ++t) {
-    if (t == 0 || h_[t + 1] != h_[t]) {  // the weight 2 h_{t+1} R and its square root
-      ws.w_tmp = Scalar(2) * h_[t + 1] * p.R;
+    if (t == 0 || w_[t] != w_[t - 1]) {  // the weight 2 w_t R and its square root
+      ws.w_tmp = Scalar(2) * w_[t] * p.R;
       ws.sqrt_w = ws.w_tmp.cwiseSqrt();
     }
     ws.dv_tmp = ws.w_tmp.cwiseProduct(values.tau[t]);
@@ -1033,7 +1036,7 @@ void TrajectoryOptimizerTpl<Scalar>::calc_residuals(const Trajectory& q, VectorX
     row += nv_;
   };
   for (int t = 0; t < N_; ++t) {
-    const Scalar running = Scalar(2) * h_[t + 1];
+    const Scalar running = Scalar(2) * w_[t];
     put(values.e_q[t], p.Qq, running);
     put(VectorX<Scalar>(values.v[t] - p.v_nom[t]), p.Qv, running);
     put(values.tau[t], p.R, running);

@@ -164,6 +164,16 @@ inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefi
     p.time_steps.assign(h.data(), h.data() + h.size());
     for (int t = 0; t < p.num_steps; ++t) check_interval(h[t], "time_steps", "entry " + std::to_string(t) + " ");
   }
+  if (m.has("running_weights")) {  // s_0..s_{N-1}: knot t's running cost weighted h_{t+1} s_t
+    const Eigen::VectorXd s = m.get_vector("running_weights", p.num_steps);
+    for (int t = 0; t < p.num_steps; ++t)
+      if (!(std::isfinite(s[t]) && s[t] >= 0.0 && s[t] <= 1e6)) {
+        std::ostringstream msg;
+        msg << "entry " << t << " must be in [0, 1e+06], got " << s[t];
+        m.fail("running_weights", msg.str());
+      }
+    p.running_weights.assign(s.data(), s.data() + s.size());
+  }
   p.q_init = read_configuration(model, m.at("q_init"));
   p.v_init = m.has("v_init") ? m.get_vector("v_init", model.nv) : Eigen::VectorXd::Zero(model.nv);
 
@@ -255,7 +265,7 @@ inline TrajoptConfig read_trajopt(const YamlNode& root) {
       config.environment = read_environment(*env);
     }
   }
-  read_problem(top.get_map("problem", {"N", "dt", "time_steps", "q_init", "v_init", "nominal", "Qq", "Qv", "R",
+  read_problem(top.get_map("problem", {"N", "dt", "time_steps", "running_weights", "q_init", "v_init", "nominal", "Qq", "Qv", "R",
                                        "Qf_q", "Qf_v", "unactuated_dofs"}),
                config.model, config.problem);
   if (auto solver = top.find("solver")) read_solver_parameters(*solver, config.solver);
