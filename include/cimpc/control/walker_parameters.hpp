@@ -311,7 +311,6 @@ struct WalkerParameters {
     m.Qq.legs[4] = 0.3;                   // ankle pitch
     m.Qv.legs[4] = 0.05;
     m.R.legs[4] = 0.003;
-    m.solver.contact.smoothing = 0.005;
     p.reference.hlip.swing.apex_height = 0.06;  // [m]
     // alpha = 1/2 tanh(rho1 (phi - rho2)) + 1/2: the HLIP reference from a smaller command
     // (walking backward at 0.3 m/s starts), still alpha(0) < 0.01 at rest
