@@ -5,6 +5,7 @@
 // Per-joint settings are written by role (JointValues), so they fit any biped.
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -239,7 +240,7 @@ struct WalkerParameters {
   /// validate() both walk this list (Self: WalkerParameters, const or not).
   template <class Self, class F>
   static void for_each_range(Self& p, F&& f) {
-    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    constexpr double kDeg = std::numbers::pi / 180.0;
     const auto in = [&f](const char* block) {
       return [&f, block](const char* key, auto& value, const SettingRange& range) { f(block, key, value, range, 1.0); };
     };
@@ -328,14 +329,13 @@ namespace internal {
 inline auto range_checker(std::string block) {
   return [block = std::move(block)](const char* key, const auto& value, const SettingRange& range, double unit = 1.0) {
     const std::string name = block + "." + key;
-    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, JointValues>) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, JointValues>) {
       value.check_range(name, range);
+    } else if constexpr (std::is_same_v<T, int>) {
+      range.check(name, value);
     } else {
-      if constexpr (std::is_same_v<std::decay_t<decltype(value)>, int>) {
-        range.check(name, value);
-      } else {
-        range.check(name, value / unit);
-      }
+      range.check(name, value / unit);
     }
   };
 }
@@ -350,17 +350,16 @@ inline void MpcParameters::validate() const {
 inline void WalkerParameters::validate() const {
   for_each_range(*this, [](const char* block, const char* key, const auto& value, const SettingRange& range,
                            double unit) { internal::range_checker(block)(key, value, range, unit); });
-  // the rules between settings
+  // the rules between settings: the blocks' own (the foothold patches', MuJoCo's, the
+  // solver's), then the walker's
+  simulator.validate();
+  mpc.validate();
   if (reference_robot.is_set() && !(reference_robot.mass > 0))
     throw ConfigError("reference_robot.mass must be > 0 with a leg_length (0 for both: the settings are absolute)");
-  if (!(mpc.foothold_patches.max_height > mpc.foothold_patches.min_height))
-    throw ConfigError("mpc.foothold_patches.max_height must be above min_height");
   const hlip::CommandLimits& limits = reference.hlip.command_limits;
   if (!(limits.z0_min <= limits.z0_max)) throw ConfigError("hlip.z_com_lower must be <= z_com_upper");
   if (reference.hlip.swing.bezier_order != 5 && reference.hlip.swing.bezier_order != 7)
     throw ConfigError("hlip.bezier_order must be 5 or 7, got " + std::to_string(reference.hlip.swing.bezier_order));
-  if (simulator.engine == sim::SimulatorEngine::kMujoco) simulator.mujoco.validate(simulator.time_step);
-  mpc.solver.validate();
 }
 
 }  // namespace cimpc::control

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cimpc/contact/environment.hpp"
+#include "cimpc/core/setting_range.hpp"
 #include "cimpc/idto/problem_definition.hpp"
 #include "cimpc/idto/solver_parameters.hpp"
 #include "cimpc/idto/trajectory_optimizer.hpp"
@@ -166,12 +167,9 @@ inline void read_problem(const YamlMap& m, const Model& model, idto::ProblemDefi
   }
   if (m.has("running_weights")) {  // s_0..s_{N-1}: knot t's running cost weighted h_{t+1} s_t
     const Eigen::VectorXd s = m.get_vector("running_weights", p.num_steps);
+    const SettingRange kWeight{0, 1e6};
     for (int t = 0; t < p.num_steps; ++t)
-      if (!(std::isfinite(s[t]) && s[t] >= 0.0 && s[t] <= 1e6)) {
-        std::ostringstream msg;
-        msg << "entry " << t << " must be in [0, 1e+06], got " << s[t];
-        m.fail("running_weights", msg.str());
-      }
+      if (!kWeight.contains(s[t])) m.fail("running_weights", "entry " + std::to_string(t) + " " + kWeight.violation(s[t]));
     p.running_weights.assign(s.data(), s.data() + s.size());
   }
   p.q_init = read_configuration(model, m.at("q_init"));
