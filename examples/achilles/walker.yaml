@@ -132,3 +132,4 @@ estimator:                  # between the measurement and the controllers (docs/
   enabled: true             # (cimpc: the paper has none; false reads the measured state)
   measurement_std: 0.05     # [m, rad, m/s, rad/s] noise of each measured entry
   acceleration_std: 20.0    # [m/s^2, rad/s^2] process noise: unmodelled acceleration
+  settle_time: 0.2          # [s] run on the resting robot before the controller starts

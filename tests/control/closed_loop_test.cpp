@@ -193,6 +193,7 @@ void check_same_settings(const control::WalkerParameters& file, const control::W
   CHECK(file.estimator.enabled == code.estimator.enabled);
   CHECK(file.estimator.measurement_std == code.estimator.measurement_std);
   CHECK(file.estimator.acceleration_std == code.estimator.acceleration_std);
+  CHECK(file.estimator.settle_time == code.estimator.settle_time);
   CHECK(h.swing.apex_height == code.reference.hlip.swing.apex_height);
   CHECK(h.hip_bias == code.reference.hlip.hip_bias);
   CHECK(h.step_limits.ux_max == code.reference.hlip.step_limits.ux_max);
@@ -633,6 +634,32 @@ TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop
   const control::RunResult clean = control::run_closed_loop(model, stand, control::ControllerKind::kProposed, params);
   CHECK(clean.summary.solver_failures == 0);
   CHECK(clean.summary.state_faults == 0);
+}
+
+TEST_CASE("closed loop: the estimator settles on the resting robot before the first plan", "[closed_loop][estimator]") {
+  // trial 4 of the uncertainty row sigma_x 0.05 (report draws, 23c): the noise reaches the
+  // reference only, so the MPC starts from the true state. Without settling, the first plan
+  // is made from one raw measurement (5 cm, 0.05 rad off): the robot lurches back at 0.5 m/s
+  // within 20 ms and falls at 0.68 s
+  control::Scenario scenario = control::make_scenario("stand");
+  scenario.duration = 1.5;
+  scenario.commands = {{0.0, hlip::HlipCommand{0.0, 0.0, 0.0, 0.62}}, {4.0, hlip::HlipCommand{0.5, 0.0, 0.0, 0.62}}};
+  scenario.state_noise_std = 0.05;
+  scenario.state_noise_on_quaternion = true;
+  scenario.state_noise_reach = control::StateNoiseReach::kReferenceOnly;
+  scenario.seed = 2806428214u;
+  control::WalkerParameters params = control::WalkerParameters::defaults();
+  REQUIRE(params.estimator.enabled);
+  REQUIRE(params.estimator.settle_time == 0.2);
+  const control::RunResult settled = control::run_closed_loop(test::achilles_biped(), scenario,
+                                                              control::ControllerKind::kProposed, params);
+  INFO(settled.summary.failure);
+  CHECK_FALSE(settled.summary.fell);
+  params.estimator.settle_time = 0.0;
+  const control::RunResult raw = control::run_closed_loop(test::achilles_biped(), scenario,
+                                                          control::ControllerKind::kProposed, params);
+  CHECK(raw.summary.fell);
+  CHECK(raw.summary.duration_s < 1.0);
 }
 
 TEST_CASE("closed loop: a fall is recorded with its cause", "[closed_loop][faults]") {

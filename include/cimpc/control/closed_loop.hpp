@@ -116,6 +116,14 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   sim::PdTarget target{biped.q_standing(), Eigen::VectorXd::Zero(model.nv), kp, kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
+  if (estimator) {
+    // the robot rests in its start pose while the estimator settles (the simulator does not step)
+    const double settle_steps = std::round(params.estimator.settle_time / dt);
+    for (int k = 0; k < settle_steps; ++k) {
+      measurement.read(simulator, q_meas, v_meas);
+      estimator->update(q_meas, v_meas);
+    }
+  }
   // the state before the last step: where a numerical failure of the simulator leaves the robot
   Eigen::VectorXd q_before(model.nq);
   bool simulator_failed = false;

@@ -22,6 +22,11 @@ struct StateEstimatorParameters {
   /// [m/s², rad/s²] standard deviation of the unmodelled acceleration of each coordinate, the
   /// process noise: small trusts the prediction (smooth, lags at impacts), large the measurement
   double acceleration_std = 20.0;
+  /// [s] the estimator runs this long on measurements of the robot resting in its start pose
+  /// before the controller starts (t = 0), as on hardware, where the estimator is running before
+  /// the controller is switched on: the first plan is then not made from one raw measurement
+  /// (run_closed_loop; docs/walker.md#state-estimator)
+  double settle_time = 0.2;
 };
 
 /// A Kalman filter per generalized coordinate with the constant-velocity model

@@ -277,6 +277,7 @@ struct WalkerParameters {
     f("walker", "log_period", p.log_period, SettingRange{0, 10, true}, 1.0);
     f("estimator", "measurement_std", p.estimator.measurement_std, SettingRange{0, 10, true}, 1.0);
     f("estimator", "acceleration_std", p.estimator.acceleration_std, SettingRange{0, 1e6, true}, 1.0);
+    f("estimator", "settle_time", p.estimator.settle_time, SettingRange{0, 10}, 1.0);
   }
 
   /// Every range of for_each_range and the rules between settings, as the YAML reader checks

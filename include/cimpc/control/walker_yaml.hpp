@@ -266,7 +266,7 @@ inline control::WalkerParameters read_walker_parameters(
     read_block(w, "walker", p);
   }
   if (auto n = top.find("estimator")) {
-    const YamlMap e = n->as_map({"enabled", "measurement_std", "acceleration_std"});
+    const YamlMap e = n->as_map({"enabled", "measurement_std", "acceleration_std", "settle_time"});
     p.estimator.enabled = e.get<bool>("enabled", p.estimator.enabled);
     read_block(e, "estimator", p);
   }
