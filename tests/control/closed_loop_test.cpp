@@ -636,18 +636,27 @@ TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop
   CHECK(clean.summary.state_faults == 0);
 }
 
-TEST_CASE("closed loop: the estimator settles on the resting robot before the first plan", "[closed_loop][estimator]") {
-  // trial 4 of the uncertainty row sigma_x 0.05 (report draws, 23c): the noise reaches the
-  // reference only, so the MPC starts from the true state. Without settling, the first plan
-  // is made from one raw measurement (5 cm, 0.05 rad off): the robot lurches back at 0.5 m/s
-  // within 20 ms and falls at 0.68 s
+TEST_CASE("closed loop: the estimator settles on the resting robot before the first plan",
+          "[closed_loop][estimator]") {
+  // Trial 4 of the uncertainty row sigma_x 0.05 (report draws; docs/walker.md#changelog). The
+  // noise reaches the reference only, so the MPC starts from the true state. Without settling
+  // the first plan is made from one raw measurement (5 cm, 0.05 rad off): the robot lurches
+  // back at 0.5 m/s within 20 ms (and in the full trial falls at 0.68 s).
   control::Scenario scenario = control::make_scenario("stand");
   scenario.duration = 1.5;
-  scenario.commands = {{0.0, hlip::HlipCommand{0.0, 0.0, 0.0, 0.62}}, {4.0, hlip::HlipCommand{0.5, 0.0, 0.0, 0.62}}};
+  scenario.commands = {{0.0, hlip::HlipCommand{0.0, 0.0, 0.0, 0.62}},
+                       {4.0, hlip::HlipCommand{0.5, 0.0, 0.0, 0.62}}};
   scenario.state_noise_std = 0.05;
   scenario.state_noise_on_quaternion = true;
   scenario.state_noise_reach = control::StateNoiseReach::kReferenceOnly;
   scenario.seed = 2806428214u;
+  // the fastest horizontal base speed in the first 0.1 s, from the log (v = [w, v_B, joints])
+  const auto start_speed = [](const control::RunResult& run) {
+    double peak = 0.0;
+    for (const control::LogRow& row : run.log)
+      if (row.t <= 0.1) peak = std::max(peak, std::hypot(row.v[3], row.v[4]));
+    return peak;
+  };
   control::WalkerParameters params = control::WalkerParameters::defaults();
   REQUIRE(params.estimator.enabled);
   REQUIRE(params.estimator.settle_time == 0.2);
@@ -655,11 +664,19 @@ TEST_CASE("closed loop: the estimator settles on the resting robot before the fi
                                                               control::ControllerKind::kProposed, params);
   INFO(settled.summary.failure);
   CHECK_FALSE(settled.summary.fell);
+  CHECK(start_speed(settled) < 0.25);  // 0.14 m/s; without noise 0.08
   params.estimator.settle_time = 0.0;
   const control::RunResult raw = control::run_closed_loop(test::achilles_biped(), scenario,
                                                           control::ControllerKind::kProposed, params);
-  CHECK(raw.summary.fell);
-  CHECK(raw.summary.duration_s < 1.0);
+  CHECK(start_speed(raw) > 0.4);  // 0.53 m/s
+
+  // the settling is bounded like the run: 10 s at 0.1 us would be 1e8 filter updates
+  params.estimator.settle_time = 10.0;
+  params.simulator.time_step = 1e-7;
+  scenario.duration = 1e-3;
+  CHECK_THROWS_WITH(
+      control::run_closed_loop(test::achilles_biped(), scenario, control::ControllerKind::kProposed, params),
+      Catch::Contains("estimator.settle_time 10 s at time_step 1e-07 s is 1e+08 steps; the limit is 3.6e+07"));
 }
 
 TEST_CASE("closed loop: a fall is recorded with its cause", "[closed_loop][faults]") {

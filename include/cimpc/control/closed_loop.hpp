@@ -117,9 +117,16 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
   if (estimator) {
-    // the robot rests in its start pose while the estimator settles (the simulator does not step)
+    // the robot rests in its start pose while the estimator settles (the simulator does not
+    // step; the scenario's state faults start at t = 0). Bounded like the run itself.
     const double settle_steps = std::round(params.estimator.settle_time / dt);
-    for (int k = 0; k < settle_steps; ++k) {
+    if (!(settle_steps <= kMaxSteps)) {
+      std::ostringstream msg;
+      msg << "run_closed_loop: estimator.settle_time " << params.estimator.settle_time << " s at time_step " << dt
+          << " s is " << settle_steps << " steps; the limit is " << kMaxSteps;
+      throw ConfigError(msg.str());
+    }
+    for (int k = 0; k < static_cast<int>(settle_steps); ++k) {
       measurement.read(simulator, q_meas, v_meas);
       estimator->update(q_meas, v_meas);
     }
