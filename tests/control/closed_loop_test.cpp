@@ -628,6 +628,22 @@ TEST_CASE("closed loop: the controller survives its own failures", "[closed_loop
     }
     CHECK(run.summary.solver_failures == 0);
   }
+  // a frozen estimate from t = 0: the controller starts from the last measurement before the
+  // run, the resting start state (with the estimator off it reads the measurement directly)
+  control::Scenario frozen_start = control::make_scenario("stand");
+  frozen_start.duration = 1.0;
+  frozen_start.faults.stale_state_start = 0.0;
+  frozen_start.faults.stale_state_end = 0.1;
+  REQUIRE_FALSE(params.estimator.enabled);
+  for (const auto kind : {control::ControllerKind::kProposed, control::ControllerKind::kHlip}) {
+    const control::RunResult run = control::run_closed_loop(model, frozen_start, kind, params);
+    INFO(run.summary.failure);
+    CHECK_FALSE(run.summary.fell);
+    CHECK(run.summary.solver_failures == 0);
+    CHECK(run.summary.state_faults > 0);  // the ticks after 50 ms without an update
+    constexpr int z = hlip::BodyLayout::kBasePositionQ + 2;
+    CHECK(std::abs(run.log.back().q[z] - model.q_standing()[z]) < 0.02);  // still standing
+  }
   // and without faults nothing is counted
   control::Scenario stand = control::make_scenario("stand");
   stand.duration = 1.0;

@@ -116,6 +116,10 @@ inline RunResult run_closed_loop(const Biped& biped, const Scenario& scenario,
   sim::PdTarget target{biped.q_standing(), Eigen::VectorXd::Zero(model.nv), kp, kd};
   // per-step buffers, reused: the loop allocates only when it replans or logs
   Eigen::VectorXd q_meas(model.nq), v_meas(model.nv), tau_applied(model.nv);
+  // the last measurement before t = 0 is the resting start state (read without noise, so the
+  // noise stream is the same): what a stale-state fault from t = 0 freezes
+  q_meas = simulator.q();
+  v_meas = simulator.v();
   if (estimator) {
     // the robot rests in its start pose while the estimator settles (the simulator does not
     // step; the scenario's state faults start at t = 0). Bounded like the run itself.
