@@ -21,6 +21,9 @@ mpc:
     base_position: 100
     legs: {hip_yaw: 0.001, hip_roll: 0.001, hip_pitch: 0.001, knee: 0.001, ankle_pitch: 0.0005}
     arms: 0.005
+  solver:
+    contact:
+      smoothing: 0.008      # [m]
 hlip:
   z_apex: 0.08              # [m] swing apex height
   blend_rho1: 5.0           # alpha(phi) = 0.5 tanh(rho1 (phi - rho2)) + 0.5

@@ -81,7 +81,7 @@ mpc:                        # the CI-MPC (IDTO; paper Tables I, III; docs/method
     equality_constraints: false  # base forces are only penalized (R = 100)
     contact:                     # the MPC's smooth compliant contact (docs/method/hlip.md#contact-model-inside-the-mpc)
       stiffness: 2000            # [N/m]
-      smoothing: 0.008           # [m]
+      smoothing: 0.011           # [m] (paper: 0.008; docs/walker.md#changelog)
       dissipation_velocity: 0.1  # [m/s]
       friction_coefficient: 0.5
       stiction_velocity: 0.5     # [m/s]
